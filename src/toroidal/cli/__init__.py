@@ -1,0 +1,1 @@
+"""Command-line interface (boundary layer: argument parsing, tables, JSON)."""

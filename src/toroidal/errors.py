@@ -1,0 +1,119 @@
+"""Errors raised for bad input, and the small checks that raise them.
+
+Every check names the field, the value received and what is allowed, so that a
+message reads well both in a notebook traceback and as the one-line message of
+the command-line interface (which exits with status 2 on an :class:`InputError`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "InputError",
+    "check_finite",
+    "check_positive",
+    "check_non_negative",
+    "check_in_range",
+    "check_choice",
+]
+
+
+class InputError(ValueError):
+    """Invalid user input.
+
+    Parameters
+    ----------
+    field : str
+        Name of the offending input (a parameter name, a TOML key, a CLI flag).
+    value : object
+        The value received.
+    allowed : str
+        What is allowed, in words (for example ``"a finite number > 0"``).
+    """
+
+    def __init__(self, field: str, value: Any, allowed: str):
+        self.field = field
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{field} = {value!r} is invalid: allowed is {allowed}")
+
+
+def _as_array(field: str, value: Any) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, value, "a number") from None
+    return arr
+
+
+def _shown(value: Any, arr: np.ndarray, mask: np.ndarray) -> Any:
+    """The offending value: the scalar itself, or the first bad element."""
+    if arr.ndim == 0:
+        return value if isinstance(value, (int, float)) else float(arr)
+    return float(arr[mask].flat[0])
+
+
+def check_finite(field: str, value: Any) -> np.ndarray:
+    """Return ``value`` as a float array; raise if any element is NaN or inf."""
+    arr = _as_array(field, value)
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        raise InputError(field, _shown(value, arr, bad), "a finite number")
+    return arr
+
+
+def check_positive(field: str, value: Any) -> np.ndarray:
+    """Return ``value`` as a float array; raise unless finite and > 0."""
+    arr = check_finite(field, value)
+    bad = arr <= 0
+    if bad.any():
+        raise InputError(field, _shown(value, arr, bad), "a finite number > 0")
+    return arr
+
+
+def check_non_negative(field: str, value: Any) -> np.ndarray:
+    """Return ``value`` as a float array; raise unless finite and >= 0."""
+    arr = check_finite(field, value)
+    bad = arr < 0
+    if bad.any():
+        raise InputError(field, _shown(value, arr, bad), "a finite number >= 0")
+    return arr
+
+
+def check_in_range(
+    field: str,
+    value: Any,
+    low: float,
+    high: float,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
+) -> np.ndarray:
+    """Return ``value`` as a float array; raise unless every element lies in the interval."""
+    arr = check_finite(field, value)
+    below = arr <= low if low_open else arr < low
+    above = arr >= high if high_open else arr > high
+    bad = below | above
+    if bad.any():
+        lo = "(" if low_open else "["
+        hi = ")" if high_open else "]"
+        raise InputError(field, _shown(value, arr, bad), f"a number in {lo}{_fmt(low)}, {_fmt(high)}{hi}")
+    return arr
+
+
+def check_choice(field: str, value: Any, choices) -> Any:
+    """Return ``value`` if it is one of ``choices``; raise otherwise."""
+    choices = list(choices)
+    if value not in choices:
+        raise InputError(field, value, "one of " + ", ".join(map(str, choices)))
+    return value
+
+
+def _fmt(x: float) -> str:
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    return f"{x:g}"
