@@ -1,0 +1,149 @@
+"""Fixed quadrature rules on the unit disc (elliptical contacts) and across a line contact.
+
+The elliptical rule is polar: Gauss–Legendre in :math:`u = \\sqrt{1-\\rho^2}` (the
+Hertz pressure factor :math:`p/p_{max}`), on two radial segments split at a radius
+chosen per contact state, and the uniform (trapezoidal, offset by half a step) rule in
+the polar angle.  With the substitution :math:`\\rho\\,d\\rho = -u\\,du`
+the Hertz square-root edge becomes a smooth polynomial factor, and the rule is exact
+for :math:`\\iint p\\,dA`; the angular rule is spectrally accurate for smooth periodic
+integrands and symmetric under :math:`\\xi\\to-\\xi` and :math:`\\eta\\to-\\eta`, so
+odd integrands (the lateral force at zero side slip) vanish to rounding.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+__all__ = ["DiscQuadrature", "LineQuadrature", "disc_quadrature", "line_quadrature",
+           "DEFAULT_DISC_ORDER", "DEFAULT_LINE_ORDER"]
+
+#: Default (radial, angular) order of the disc rule. Chosen by the convergence study in
+#: ``tests/contact/test_quadrature_convergence.py``: traction, spin moment, creep and
+#: efficiency within 0.1 % of the converged reference (``tests/reference_data``).
+DEFAULT_DISC_ORDER = (48, 32)
+#: Default order of the line-contact rule (smooth integrand in the angle variable).
+DEFAULT_LINE_ORDER = 48
+
+
+@dataclass(frozen=True, eq=False)
+class DiscQuadrature:
+    """Polar product rule on the unit disc with a state-dependent radial split.
+
+    The radial integral is split at a radius :math:`\rho_s` (chosen per contact state:
+    the radius of the spin pole, where the direction of sliding jumps) and each part
+    gets ``n_radial // 2`` Gauss–Legendre points in :math:`u = \sqrt{1-\rho^2}`;
+    the angle gets ``n_angular`` uniform points offset by half a step.
+
+    Attributes
+    ----------
+    n_radial, n_angular : int
+    segment_nodes, segment_weights : ndarray, shape (n_radial // 2,)
+        Gauss–Legendre rule on [0, 1] used in each radial segment. [-]
+    cos_angle, sin_angle : ndarray, shape (n_angular,)
+        Direction cosines of the angular nodes. [-]
+    angle_weight : float
+        :math:`2\pi/n_{angular}`. [-]
+    """
+
+    n_radial: int
+    n_angular: int
+    segment_nodes: np.ndarray
+    segment_weights: np.ndarray
+    cos_angle: np.ndarray
+    sin_angle: np.ndarray
+    angle_weight: float
+
+    @property
+    def size(self) -> int:
+        return self.n_radial * self.n_angular
+
+    def radial_rule(self, split_radius):
+        """Radial nodes and weights for split radii ``split_radius`` (shape (n,)).
+
+        Returns
+        -------
+        u : ndarray, shape (n, n_radial)
+            Pressure factor :math:`\sqrt{1-\rho^2}` at the nodes. [-]
+        rho : ndarray, shape (n, n_radial)
+            Radius of the nodes. [-]
+        weight : ndarray, shape (n, n_radial)
+            Weights of :math:`\int_0^1 f\,\rho\,d\rho = \int_0^1 f\,u\,du`, times the angular weight. [-]
+        """
+        u_split = np.sqrt(1.0 - np.asarray(split_radius, dtype=float) ** 2)[:, None]
+        t, w = self.segment_nodes, self.segment_weights
+        # outer segment (edge to split): u in [0, u_s]; inner segment: u in [u_s, 1]
+        u = np.concatenate([u_split * t, u_split + (1.0 - u_split) * t], axis=1)
+        du = np.concatenate([u_split * w, (1.0 - u_split) * w], axis=1)
+        rho = np.sqrt(np.maximum(1.0 - u * u, 0.0))
+        return u, rho, du * u * self.angle_weight
+
+
+@dataclass(frozen=True, eq=False)
+class LineQuadrature:
+    """Nodes across a Hertz line contact, :math:`x/b_l = \\sin t`.
+
+    Attributes
+    ----------
+    pressure_factor : ndarray
+        :math:`\\cos t = \\sqrt{1-(x/b_l)^2}`, i.e. :math:`p/p_H`. [-]
+    weight : ndarray
+        ``sum(weight * f) ~ integral of f(x/b_l) over [-1, 1]``. [-]
+    """
+
+    n: int
+    pressure_factor: np.ndarray
+    weight: np.ndarray
+
+
+@lru_cache(maxsize=16)
+def disc_quadrature(n_radial: int = DEFAULT_DISC_ORDER[0], n_angular: int = DEFAULT_DISC_ORDER[1]) -> DiscQuadrature:
+    """Polar rule on the unit disc with a split radial Gauss–Legendre rule (see :class:`DiscQuadrature`).
+
+    Parameters
+    ----------
+    n_radial : int
+        Radial points in total (two segments of ``n_radial // 2``), even and >= 4.
+    n_angular : int
+        Uniform points in the polar angle, even and >= 4.
+
+    Returns
+    -------
+    DiscQuadrature
+    """
+    if n_radial < 4 or n_radial % 2 or n_angular < 4 or n_angular % 2:
+        raise ValueError("n_radial and n_angular must be even and >= 4")
+    x, w = np.polynomial.legendre.leggauss(n_radial // 2)
+    t = 0.5 * (x + 1.0)
+    wt = 0.5 * w
+    phi = (np.arange(n_angular) + 0.5) * (2.0 * np.pi / n_angular)
+    c, s = np.cos(phi), np.sin(phi)
+    for arr in (t, wt, c, s):
+        arr.setflags(write=False)
+    return DiscQuadrature(n_radial, n_angular, t, wt, c, s, 2.0 * np.pi / n_angular)
+
+
+@lru_cache(maxsize=16)
+def line_quadrature(n: int = DEFAULT_LINE_ORDER) -> LineQuadrature:
+    """Gauss–Legendre rule in :math:`t \\in (-\\pi/2, \\pi/2)` with :math:`x/b_l = \\sin t`.
+
+    Parameters
+    ----------
+    n : int
+        Number of points, >= 2.
+
+    Returns
+    -------
+    LineQuadrature
+    """
+    if n < 2:
+        raise ValueError("n must be >= 2")
+    x, w = np.polynomial.legendre.leggauss(n)
+    t = 0.5 * np.pi * x
+    c = np.cos(t)
+    weight = 0.5 * np.pi * w * c
+    c.setflags(write=False)
+    weight.setflags(write=False)
+    return LineQuadrature(n, c, weight)

@@ -1,0 +1,323 @@
+"""Performance curves of a variator: traction curve, saturation, optimal efficiency.
+
+Figs. 4-6 of [A]: the output torque coefficient against the total creep and the
+efficiency against the input torque coefficient at fixed geometric ratio (a sweep of
+the input torque); the saturation (largest transmissible) torque; and the efficiency
+at the optimal input torque coefficient as a function of the ratio (the clamping
+force is assumed tuned so that the variator always runs at that optimum, [A] §5.3).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+from scipy.optimize import elementwise
+
+from toroidal.errors import InputError, check_finite
+from toroidal.variator.components import Variator
+from toroidal.variator.performance import (
+    CREEP_MAX,
+    DEFAULT_INPUT_SPEED,
+    DEFAULT_NORMAL_LOAD,
+    ModelOptions,
+    creep_from_log,
+    log_from_creep,
+    operating_point_from_input_creep,
+    solve_operating_point,
+)
+
+__all__ = [
+    "Saturation",
+    "TractionCurve",
+    "OptimalEfficiencyCurve",
+    "saturation",
+    "traction_curve",
+    "optimal_efficiency",
+    "MIN_INPUT_TORQUE_COEFFICIENT",
+]
+
+#: Lower end of the optimal-efficiency search over t_in (MODEL.md §1.11). [-]
+MIN_INPUT_TORQUE_COEFFICIENT = 0.01
+#: Upper end of the search and of the traction curves, as a fraction of saturation. [-]
+SATURATION_FRACTION = 0.999
+#: Tolerance on the log-creep variable of the optimum: near the optimum
+#: nu(z) ~ nu* - c (z - z*)^2 with c ~ 1e-2, so 1e-2 in z is ~1e-6 in efficiency.
+OPTIMUM_XATOL = 1e-2
+
+
+def _plain(obj):
+    out = {}
+    for f in fields(obj):
+        value = getattr(obj, f.name)
+        out[f.name] = value.tolist() if isinstance(value, np.ndarray) else value
+    return out
+
+
+@dataclass(frozen=True)
+class Saturation:
+    """Largest transmissible torque of a variator at given ratios.
+
+    Attributes
+    ----------
+    geometric_ratio : ndarray
+    input_torque_coefficient : ndarray
+        Largest :math:`t_{in}` with a steady solution. [-]
+    output_torque_coefficient : ndarray
+        :math:`t_{out}` there: the saturation output torque coefficient. [-]
+    limited_by_output : ndarray of bool
+        True where a downstream contact (roller–roller or output) saturates first.
+    """
+
+    geometric_ratio: np.ndarray
+    input_torque_coefficient: np.ndarray
+    output_torque_coefficient: np.ndarray
+    limited_by_output: np.ndarray
+
+    def to_dict(self) -> dict:
+        return _plain(self)
+
+
+@dataclass(frozen=True)
+class TractionCurve:
+    """Traction and efficiency curves of a variator at one geometric ratio (Figs. 4-5 of [A]).
+
+    Attributes
+    ----------
+    variator : str
+    geometric_ratio : float
+    input_torque_coefficient, output_torque_coefficient, creep_total, efficiency : ndarray
+        The sweep, in increasing input torque. [-]
+    saturation_input_torque_coefficient, saturation_output_torque_coefficient : float
+        [-]
+    reverse : bool
+    """
+
+    variator: str
+    geometric_ratio: float
+    input_torque_coefficient: np.ndarray
+    output_torque_coefficient: np.ndarray
+    creep_total: np.ndarray
+    efficiency: np.ndarray
+    saturation_input_torque_coefficient: float
+    saturation_output_torque_coefficient: float
+    reverse: bool
+
+    def to_dict(self) -> dict:
+        return _plain(self)
+
+
+@dataclass(frozen=True)
+class OptimalEfficiencyCurve:
+    """Efficiency at the optimal input torque coefficient vs geometric ratio (Fig. 6 of [A]).
+
+    Attributes
+    ----------
+    variator : str
+    geometric_ratio : ndarray
+        :math:`s_{rID}`. [-]
+    efficiency : ndarray
+        :math:`\\nu_{opt}`. [-]
+    input_torque_coefficient : ndarray
+        The optimal :math:`t_{in}`. [-]
+    speed_ratio : ndarray
+        Actual speed ratio of the power flow at the optimum. [-]
+    reverse : bool
+        Power from disc B to disc A (see :mod:`toroidal.variator.performance`).
+    """
+
+    variator: str
+    geometric_ratio: np.ndarray
+    efficiency: np.ndarray
+    input_torque_coefficient: np.ndarray
+    speed_ratio: np.ndarray
+    reverse: bool
+
+    def to_dict(self) -> dict:
+        return _plain(self)
+
+
+def _kw(normal_load, input_speed, reverse, options):
+    return dict(normal_load=normal_load, input_speed=input_speed, reverse=reverse, options=options or ModelOptions())
+
+
+def saturation(
+    variator: Variator,
+    geometric_ratio,
+    *,
+    normal_load: float = DEFAULT_NORMAL_LOAD,
+    input_speed: float = DEFAULT_INPUT_SPEED,
+    reverse: bool = False,
+    options: ModelOptions | None = None,
+    bisections: int = 40,
+) -> Saturation:
+    """Saturation (largest transmissible) torque coefficients at the given ratios.
+
+    The input contact carries the most torque at the largest creep the solver allows
+    (``CREEP_MAX``); where a downstream contact cannot follow there, the limit is found
+    by bisection on the input creep.
+
+    Parameters
+    ----------
+    variator : Variator
+    geometric_ratio : array_like
+        [-]
+    normal_load, input_speed, reverse, options
+        As :func:`~toroidal.variator.performance.solve_operating_point`.
+    bisections : int
+        Bisection steps in the log-creep variable for output-limited ratios (40 steps
+        resolve the input creep to ~1e-10 relative).
+
+    Returns
+    -------
+    Saturation
+    """
+    kw = _kw(normal_load, input_speed, reverse, options)
+    ratio = np.atleast_1d(check_finite("geometric_ratio", geometric_ratio)).astype(float)
+    top = operating_point_from_input_creep(variator, ratio, CREEP_MAX, **kw)
+    t_in = np.array(top.input_torque_coefficient, dtype=float)
+    t_out = np.array(top.output_torque_coefficient, dtype=float)
+    limited = np.array(top.gross_slip)
+    if limited.any():
+        sel = np.flatnonzero(limited)
+        z_hi = np.full(sel.size, log_from_creep(CREEP_MAX))
+        z_lo = np.full(sel.size, log_from_creep(1e-9))
+        for _ in range(bisections):
+            z_mid = 0.5 * (z_lo + z_hi)
+            op = operating_point_from_input_creep(variator, ratio[sel], creep_from_log(z_mid), **kw)
+            ok = ~op.gross_slip
+            z_lo = np.where(ok, z_mid, z_lo)
+            z_hi = np.where(ok, z_hi, z_mid)
+        op = operating_point_from_input_creep(variator, ratio[sel], creep_from_log(z_lo), **kw)
+        t_in[sel] = op.input_torque_coefficient
+        t_out[sel] = op.output_torque_coefficient
+    return Saturation(ratio, t_in, t_out, limited)
+
+
+def traction_curve(
+    variator: Variator,
+    geometric_ratio: float,
+    *,
+    points: int = 40,
+    normal_load: float = DEFAULT_NORMAL_LOAD,
+    input_speed: float = DEFAULT_INPUT_SPEED,
+    reverse: bool = False,
+    options: ModelOptions | None = None,
+) -> TractionCurve:
+    """Sweep of the input torque up to saturation at one geometric ratio.
+
+    The input torque coefficients are ``t_sat * (1 - (1 - x)**1.5)`` for ``x`` uniform in
+    (0, 1], capped at ``SATURATION_FRACTION * t_sat``: denser near the knee, where the
+    creep grows fastest.
+
+    Parameters
+    ----------
+    variator : Variator
+    geometric_ratio : float
+        [-]
+    points : int
+        Number of points, >= 2.
+    normal_load, input_speed, reverse, options
+        As :func:`~toroidal.variator.performance.solve_operating_point`.
+
+    Returns
+    -------
+    TractionCurve
+    """
+    if not isinstance(points, (int, np.integer)) or points < 2:
+        raise InputError("points", points, "a whole number >= 2")
+    kw = _kw(normal_load, input_speed, reverse, options)
+    sat = saturation(variator, geometric_ratio, **kw)
+    t_sat = float(sat.input_torque_coefficient[0])
+    x = np.arange(1, points + 1) / points
+    t_in = t_sat * np.minimum(1.0 - (1.0 - x) ** 1.5, SATURATION_FRACTION)
+    op = solve_operating_point(variator, float(sat.geometric_ratio[0]), t_in, **kw)
+    return TractionCurve(
+        variator=variator.name,
+        geometric_ratio=float(sat.geometric_ratio[0]),
+        input_torque_coefficient=t_in,
+        output_torque_coefficient=np.asarray(op.output_torque_coefficient),
+        creep_total=np.asarray(op.creep_total),
+        efficiency=np.asarray(op.efficiency),
+        saturation_input_torque_coefficient=t_sat,
+        saturation_output_torque_coefficient=float(sat.output_torque_coefficient[0]),
+        reverse=bool(reverse),
+    )
+
+
+def optimal_efficiency(
+    variator: Variator,
+    geometric_ratios,
+    *,
+    reverse: bool = False,
+    normal_load: float = DEFAULT_NORMAL_LOAD,
+    input_speed: float = DEFAULT_INPUT_SPEED,
+    options: ModelOptions | None = None,
+    grid_points: int = 10,
+) -> OptimalEfficiencyCurve:
+    """Efficiency maximised over the input torque coefficient, at each geometric ratio.
+
+    The search runs over :math:`t_{in} \\in [0.01, 0.999\\,t_{sat,in}]` (MODEL.md §1.11):
+    a grid of ``grid_points`` input torques (one batched solve) brackets the optimum,
+    then Chandrupatla's bracketing minimisation (:func:`scipy.optimize.elementwise.find_minimum`)
+    refines it in the log of the input creep, all ratios at once. Operating points in gross
+    slip count as zero efficiency, so the function stays unimodal.
+
+    Parameters
+    ----------
+    variator : Variator
+    geometric_ratios : array_like
+        [-]
+    reverse : bool
+        Power from disc B to disc A at the same ratios (ν_reverse(s) = ν_forward(1/s)
+        for symmetric variators).
+    normal_load, input_speed, options
+        As :func:`~toroidal.variator.performance.solve_operating_point`.
+    grid_points : int
+        Points of the bracketing grid, >= 3.
+
+    Returns
+    -------
+    OptimalEfficiencyCurve
+    """
+    kw = _kw(normal_load, input_speed, reverse, options)
+    ratio = np.atleast_1d(check_finite("geometric_ratio", geometric_ratios)).astype(float)
+    variator.tilt_angle(ratio)  # validates the range before any work
+    n = ratio.size
+    top = operating_point_from_input_creep(variator, ratio, CREEP_MAX, **kw)
+    t_hi = SATURATION_FRACTION * np.asarray(top.input_torque_coefficient)
+    frac = np.linspace(0.0, 1.0, grid_points)
+    t_grid = MIN_INPUT_TORQUE_COEFFICIENT + frac[None, :] * (t_hi - MIN_INPUT_TORQUE_COEFFICIENT)[:, None]
+    grid = solve_operating_point(variator, ratio[:, None], t_grid, **kw)
+    eff = np.where(grid.gross_slip | ~grid.converged, 0.0, grid.efficiency)
+    z = log_from_creep(np.where(np.isfinite(grid.creep_in), grid.creep_in, CREEP_MAX))
+    best = np.argmax(eff, axis=1)
+    rows = np.arange(n)
+    lo = np.maximum(best - 1, 0)
+    hi = np.minimum(best + 1, grid_points - 1)
+    z1, z2, z3 = z[rows, lo], z[rows, best], z[rows, hi]
+
+    def negative_efficiency(zz, i):
+        op = operating_point_from_input_creep(variator, ratio[i], creep_from_log(zz), **kw)
+        return -np.where(op.gross_slip | ~op.converged, 0.0, op.efficiency)
+
+    interior = (best > 0) & (best < grid_points - 1)
+    z_opt = z2.copy()
+    if interior.any():
+        sel = np.flatnonzero(interior)
+        res = elementwise.find_minimum(
+            negative_efficiency,
+            (z1[sel], z2[sel], z3[sel]),
+            args=(sel,),
+            tolerances=dict(xatol=OPTIMUM_XATOL, xrtol=0.0, fatol=0.0, frtol=0.0),
+        )
+        z_opt[sel] = np.where(res.success, res.x, z2[sel])
+    op = operating_point_from_input_creep(variator, ratio, creep_from_log(z_opt), **kw)
+    return OptimalEfficiencyCurve(
+        variator=variator.name,
+        geometric_ratio=ratio,
+        efficiency=np.asarray(op.efficiency),
+        input_torque_coefficient=np.asarray(op.input_torque_coefficient),
+        speed_ratio=np.asarray(op.speed_ratio),
+        reverse=bool(reverse),
+    )

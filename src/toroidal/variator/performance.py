@@ -1,0 +1,576 @@
+"""Operating point of a variator: creeps, roller slip, torques and efficiency.
+
+Given the variator, the geometric ratio, the normal load, the input speed and the
+input torque coefficient, the unknowns are the input creep, the DFTV roller–roller
+slip and the output creep.  The system is triangular (MODEL.md §1.11):
+
+1. :math:`C_{r,in}` from :math:`t_{in} = \\mu_{in} + \\chi_{in}\\sin\\psi_1` (eq. A-4);
+2. DFTV: :math:`\\mu_c` from the equilibrium of roller 1 (E1a), then the slip
+   :math:`1 - s_c` from the line-contact traction;
+3. :math:`C_{r,out}` from the equilibrium of the (last) roller about its spin axis
+   (E1 / E1b);
+4. :math:`t_{out}`, :math:`s_r`, :math:`\\nu` from eqs. A-1, A-4, A-6.
+
+Each scalar equation is monotone and solved for all operating points at once with a
+vectorised bracketing solver, in the variable :math:`z` of :func:`creep_from_log`
+(the creep spans 1e-12 ... 1e-1 between zero-spin and spinning contacts, MODEL.md §5
+item 9).  All contacts of one operating point share one roller set; the variator has
+``cavities * roller_sets`` identical load paths.
+
+Power-flow convention: ``reverse=False`` is power from disc A to disc B at the
+geometric ratio ``s = r_A/r_B`` (speed of B over speed of A); ``reverse=True`` is
+power from B to A at the same tilt, so "input" and "output" then refer to the power
+flow (input = disc B) and ``speed_ratio`` is the output speed over the input speed of
+the power flow (about ``1/s``).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from toroidal.contact.film import FILM_MODELS
+from toroidal.contact.hertz import HERTZ_METHODS, elliptical_contact, line_contact
+from toroidal.contact.quadrature import DEFAULT_DISC_ORDER, DEFAULT_LINE_ORDER, disc_quadrature, line_quadrature
+from toroidal.contact.traction import ellipse_integrals, line_traction
+from toroidal.errors import check_choice, check_finite, check_positive
+from toroidal.solvers.roots import RootResult, find_roots
+from toroidal.variator.components import Variator
+from toroidal.variator.geometry import contact_radius, input_spin_coefficient, output_spin_coefficient
+
+__all__ = [
+    "ModelOptions",
+    "ContactResult",
+    "OperatingPoint",
+    "solve_operating_point",
+    "operating_point_from_input_creep",
+    "creep_from_log",
+    "log_from_creep",
+    "DEFAULT_NORMAL_LOAD",
+    "DEFAULT_INPUT_SPEED",
+    "CREEP_FLOOR",
+    "CREEP_MAX",
+]
+
+#: Normal load of each roller–disc contact used for Figs. 4-6 of [A]. [N]
+DEFAULT_NORMAL_LOAD = 20e3
+#: Input disc speed of Figs. 4-6 of [A]: 2000 rpm. [rad/s]
+DEFAULT_INPUT_SPEED = 2000.0 * 2.0 * math.pi / 60.0
+#: Creep below which the log-creep variable is linear (MODEL.md §1.11: bracket from 1e-22). [-]
+CREEP_FLOOR = 1e-22
+#: Largest creep (and roller slip) the solver considers; a torque that needs more is gross slip. [-]
+CREEP_MAX = 0.5
+_Z_MAX = math.log1p(CREEP_MAX / CREEP_FLOOR)
+
+
+def creep_from_log(z):
+    """Creep from the solver variable: ``sign(z) * CREEP_FLOOR * expm1(|z|)`` (odd, monotone). [-]"""
+    z = np.asarray(z, dtype=float)
+    return np.sign(z) * CREEP_FLOOR * np.expm1(np.abs(z))
+
+
+def log_from_creep(creep):
+    """Inverse of :func:`creep_from_log`. [-]"""
+    creep = np.asarray(creep, dtype=float)
+    return np.sign(creep) * np.log1p(np.abs(creep) / CREEP_FLOOR)
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """Model switches of the variator solver.
+
+    Parameters
+    ----------
+    bearing_losses : bool
+        Include the roller bearing friction (MODEL.md §1.9). Default True.
+    spin_projection : {"cos", "sin"}
+        Projection of the spin moment on the roller axis in the roller equilibrium:
+        ``"cos"`` is :math:`\\cos\\theta_r` (physically right, closes the power balance);
+        ``"sin"`` is the article's printed :math:`\\sin\\theta_{DT}` (MODEL.md §5 item 2).
+    film : {"central", "minimum"}
+        Film thickness carrying the shear (MODEL.md §5 item 7).
+    hertz_method : {"hamrock_simplified", "hamrock_brewe"}
+    disc_order : tuple of int
+        (radial, angular) order of the elliptical-contact quadrature.
+    line_order : int
+        Order of the line-contact quadrature.
+    """
+
+    bearing_losses: bool = True
+    spin_projection: str = "cos"
+    film: str = "central"
+    hertz_method: str = "hamrock_simplified"
+    disc_order: tuple = DEFAULT_DISC_ORDER
+    line_order: int = DEFAULT_LINE_ORDER
+
+    def __post_init__(self):
+        check_choice("spin_projection", self.spin_projection, ("cos", "sin"))
+        check_choice("film", self.film, FILM_MODELS)
+        check_choice("hertz_method", self.hertz_method, HERTZ_METHODS)
+
+
+@dataclass(frozen=True)
+class ContactResult:
+    """State of one contact of a roller set (arrays over the operating points).
+
+    Attributes
+    ----------
+    semi_axis_rolling : ndarray
+        Semi-axis (half-width for the line contact) in the rolling direction. [m]
+    semi_axis_transverse : ndarray
+        Semi-axis across the rolling direction (half the length for the line contact). [m]
+    max_pressure : ndarray
+        Peak Hertz pressure. [Pa]
+    film_thickness : ndarray
+        [m]
+    traction_coefficient : ndarray
+        :math:`\\mu`, > 0 in the driving direction. [-]
+    spin_moment_coefficient : ndarray or None
+        :math:`\\chi = M_S/(F_N r)`, sign of the spin; None for the line contact. [-]
+    lateral_force_coefficient : ndarray or None
+        :math:`F_y/F_N` (zero by symmetry; a check); None for the line contact. [-]
+    dissipation : ndarray
+        :math:`\\iint\\tau\\cdot\\Delta v\\,dA` of this one contact. [W]
+    """
+
+    semi_axis_rolling: np.ndarray
+    semi_axis_transverse: np.ndarray
+    max_pressure: np.ndarray
+    film_thickness: np.ndarray
+    traction_coefficient: np.ndarray
+    spin_moment_coefficient: np.ndarray | None
+    lateral_force_coefficient: np.ndarray | None
+    dissipation: np.ndarray
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Steady operating point(s) of a variator; arrays share the broadcast input shape.
+
+    Attributes
+    ----------
+    variator : str
+    geometric_ratio : ndarray
+        :math:`s_{rID} = r_A/r_B`. [-]
+    tilt_angle : ndarray
+        :math:`\\gamma`. [rad]
+    input_torque_coefficient, output_torque_coefficient : ndarray
+        :math:`t_{in} = T_{in}/(m n F_N r_{in})`, :math:`t_{out}`. [-]
+    efficiency : ndarray
+        :math:`\\nu = T_{out}\\omega_{out}/(T_{in}\\omega_{in})`. [-]
+    speed_ratio : ndarray
+        :math:`s_r = \\omega_{out}/\\omega_{in}` of the power flow. [-]
+    creep_in, creep_out, creep_total : ndarray
+        :math:`C_{r,in}`, :math:`C_{r,out}`, :math:`C_r` with :math:`1-C_r = (1-C_{r,in})(1-C_{r,out})`. [-]
+    roller_slip : ndarray
+        :math:`s_c = \\omega_2'/\\omega_2` (1 for single rollers). [-]
+    spin_in, spin_out : ndarray
+        :math:`\\sigma_{21}`, :math:`\\sigma_{23}`. [-]
+    input_contact, output_contact : ContactResult
+    roller_contact : ContactResult or None
+        DFTV roller–roller line contact.
+    bearing_loss : ndarray
+        Bearing friction power of one roller set. [W]
+    input_power : ndarray
+        Power into one roller set, :math:`T_{in}\\omega_{in}/(m n)`. [W]
+    power_balance_error : ndarray
+        :math:`(1-\\nu) - (\\sum D + P_B)/P_{in}`; zero up to quadrature/solver error. [-]
+    converged : ndarray of bool
+        All root solves converged (False for gross slip).
+    gross_slip : ndarray of bool
+        The torque exceeds what a contact can transmit at creep <= ``CREEP_MAX``.
+    reverse : bool
+        Power flows from disc B to disc A.
+    normal_load : float
+        [N]
+    input_speed : float
+        [rad/s]
+    """
+
+    variator: str
+    geometric_ratio: np.ndarray
+    tilt_angle: np.ndarray
+    input_torque_coefficient: np.ndarray
+    output_torque_coefficient: np.ndarray
+    efficiency: np.ndarray
+    speed_ratio: np.ndarray
+    creep_in: np.ndarray
+    creep_out: np.ndarray
+    creep_total: np.ndarray
+    roller_slip: np.ndarray
+    spin_in: np.ndarray
+    spin_out: np.ndarray
+    input_contact: ContactResult
+    output_contact: ContactResult
+    roller_contact: ContactResult | None
+    bearing_loss: np.ndarray
+    input_power: np.ndarray
+    power_balance_error: np.ndarray
+    converged: np.ndarray
+    gross_slip: np.ndarray
+    reverse: bool
+    normal_load: float
+    input_speed: float
+
+    def to_dict(self) -> dict:
+        """Plain-Python (JSON-ready) dictionary; arrays become nested lists."""
+        return _plain(self)
+
+
+def _plain(obj):
+    if isinstance(obj, (OperatingPoint, ContactResult)):
+        return {f.name: _plain(getattr(obj, f.name)) for f in fields(obj)}
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
+
+
+class _Problem:
+    """Geometry, Hertz, film and prepared contacts of a flat batch of operating points."""
+
+    def __init__(self, variator: Variator, ratio, normal_load, input_speed, reverse, options: ModelOptions):
+        self.variator = variator
+        self.options = options
+        self.reverse = bool(reverse)
+        self.normal_load = float(check_positive("normal_load", normal_load))
+        self.input_speed = float(check_positive("input_speed", input_speed))
+        self.shape = np.shape(ratio)
+        self.ratio = np.ravel(ratio).astype(float)
+        self.tilt = np.ravel(variator.tilt_angle(self.ratio))
+        v = variator
+        r0, k, theta = v.cavity_radius, v.aspect_ratio, v.half_cone_angle
+        gamma_flow = -self.tilt if self.reverse else self.tilt  # power-input contact at theta + gamma_flow
+        self.psi_in = theta + gamma_flow
+        self.psi_out = theta - gamma_flow
+        self.r_in = contact_radius(self.psi_in, r0, k)
+        self.r_out = contact_radius(self.psi_out, r0, k)
+        self.r2 = v.roller_rolling_radius
+        proj_angle = v.spin_axis_angle
+        self.projection = math.cos(proj_angle) if options.spin_projection == "cos" else math.sin(proj_angle)
+        t_b = v.bearing_loss_coefficient(self.normal_load) if options.bearing_losses else 0.0
+        self.bearing_coefficient = float(t_b)
+
+        E = v.reduced_modulus
+        lub = v.lubricant
+        film_ellipse, film_line = FILM_MODELS[options.film]
+        quad = disc_quadrature(*options.disc_order)
+        u = self.input_speed * self.r_in  # entrainment speed, same at both contacts to O(Cr) (MODEL.md §1.5)
+        inv_rax = 1.0 / v.roller_rolling_direction_radius
+        Ry = v.transverse_radius
+        self.contacts = []
+        for psi, r in ((self.psi_in, self.r_in), (self.psi_out, self.r_out)):
+            Rx = 1.0 / (inv_rax + np.cos(psi) / r)
+            hz = elliptical_contact(self.normal_load, Rx, Ry, E, method=options.hertz_method)
+            h = film_ellipse(u, lub.viscosity_ambient, lub.pressure_viscosity_coefficient, E, Rx, hz.ellipticity, self.normal_load)
+            shape = self.ratio.shape
+            arrays = tuple(np.broadcast_to(v, shape) for v in (hz.semi_axis_x, hz.semi_axis_y, hz.max_pressure, h))
+            self.contacts.append((Rx, hz, h, arrays))
+        self.quadrature = quad
+
+        if v.is_double_roller:
+            rc = v.cone_radius
+            Rl = rc / (2.0 * math.cos(v.cone_angle / 2.0))  # 1/R_eq,x = 2 cos(alpha/2) / r_C  (eq. A-11)
+            El = v.roller_reduced_modulus
+            w = self.normal_load / v.roller_contact_length  # F_C = F_N (MODEL.md §1.2)
+            lc = line_contact(w, Rl, El)
+            u_line = u * rc / self.r2  # roller 1 surface speed at the cone, to O(Cr)
+            h_line = film_line(u_line, lub.viscosity_ambient, lub.pressure_viscosity_coefficient, El, Rl, w)
+            self.line = (lc, np.broadcast_to(h_line, self.ratio.shape), w)
+            self.line_quad = line_quadrature(options.line_order)
+
+    # --------------------------------------------------------------- contact laws
+    def input_state(self, idx, creep):
+        """Input contact at creep ``creep`` for the points ``idx``."""
+        w1 = self.input_speed
+        r1 = self.r_in[idx]
+        v = self.variator
+        spin = input_spin_coefficient(self.psi_in[idx], v.aspect_ratio, self.r2 / v.cavity_radius, v.spin_axis_angle, creep)
+        a, b, p, h = (arr[idx] for arr in self.contacts[0][3])
+        res = ellipse_integrals(a, b, p, h, -creep * w1 * r1, -spin * w1, v.lubricant, self.quadrature)
+        mu = -res.force_x / self.normal_load
+        chi = -res.spin_moment / (self.normal_load * r1)
+        t_in = mu + chi * np.sin(self.psi_in[idx])
+        return dict(mu=mu, chi=chi, t=t_in, spin=spin, res=res)
+
+    def output_state(self, idx, creep, roller_surface_speed):
+        """Output contact at creep ``creep`` with roller surface speed ``omega_2' r_2``."""
+        r3 = self.r_out[idx]
+        v = self.variator
+        spin = output_spin_coefficient(self.psi_out[idx], v.aspect_ratio, self.r2 / v.cavity_radius, v.spin_axis_angle, creep)
+        w3 = roller_surface_speed * (1.0 - creep) / r3
+        a, b, p, h = (arr[idx] for arr in self.contacts[1][3])
+        res = ellipse_integrals(a, b, p, h, creep * roller_surface_speed, -spin * w3, v.lubricant, self.quadrature)
+        mu = res.force_x / self.normal_load
+        chi = -res.spin_moment / (self.normal_load * r3)
+        return dict(mu=mu, chi=chi, spin=spin, w3=w3, res=res)
+
+    def line_state(self, idx, slip, roller_surface_speed):
+        """Roller–roller contact at slip ``1 - s_c``; ``roller_surface_speed`` = omega_2 r_2."""
+        lc, h, w = self.line
+        dv = slip * roller_surface_speed * self.variator.cone_radius / self.r2
+        mu, dpl = line_traction(lc.half_width, lc.max_pressure, h[idx], dv, w, self.variator.lubricant, self.line_quad)
+        return mu, dpl * self.variator.roller_contact_length
+
+
+#: Half-width of the first bracket tried around a guess, in the log-creep variable
+#: (a factor e^3 = 20 in creep either side); elements whose root lies outside are
+#: solved again on the full bracket [-Z_MAX, Z_MAX].
+_GUESS_HALF_WIDTH = 3.0
+
+
+def _solve(residual, n, args, guess=None):
+    """Root of a monotone residual in the log-creep variable, all elements at once.
+
+    With ``guess`` (log-creep values), a narrow bracket around it is tried first; the
+    full bracket [-Z_MAX, Z_MAX] is used where the narrow one holds no root.
+    """
+    full_lo, full_hi = np.full(n, -_Z_MAX), np.full(n, _Z_MAX)
+    if guess is None:
+        return find_roots(residual, full_lo, full_hi, args=args)
+    guess = np.clip(guess, -_Z_MAX + _GUESS_HALF_WIDTH, _Z_MAX - _GUESS_HALF_WIDTH)
+    first = find_roots(residual, guess - _GUESS_HALF_WIDTH, guess + _GUESS_HALF_WIDTH, args=args)
+    retry = np.flatnonzero(np.isnan(first.x))
+    if retry.size == 0:
+        return first
+    again = find_roots(residual, full_lo[retry], full_hi[retry], args=tuple(a[retry] for a in args))
+    x, conv, nit, nfev = (np.array(v) for v in (first.x, first.converged, first.iterations, first.function_evaluations))
+    x[retry], conv[retry] = again.x, again.converged
+    nit[retry] += again.iterations
+    nfev[retry] += again.function_evaluations
+    return RootResult(x, conv, nit, nfev)
+
+
+def _finish(problem: _Problem, t_in_target, creep_in, gross):
+    """Steps 2-4 of the solution for known input creep; returns an OperatingPoint."""
+    v = problem.variator
+    n = problem.ratio.size
+    Fn, w1, r0 = problem.normal_load, problem.input_speed, v.cavity_radius
+    idx = np.arange(n)
+    converged = ~gross.copy()
+    nan = np.full(n, np.nan)
+    cin = np.where(gross, 0.0, creep_in)
+    ins = problem.input_state(idx, cin)
+    r2t = problem.r2 / r0
+    proj = problem.projection
+    tb = problem.bearing_coefficient
+    rhs = ins["mu"] * r2t + problem.r_in / r0 * ins["chi"] * proj - tb  # (E1)/(E1a) right-hand side
+    roller_speed = w1 * problem.r_in * (1.0 - cin)  # omega_2 r_2
+
+    slip = np.zeros(n)
+    mu_c = nan.copy()
+    line_diss = np.zeros(n)
+    if v.is_double_roller:
+        rct = v.cone_radius / r0
+        mu_c = rhs / rct
+        ok = ~gross
+        mu_max, _ = problem.line_state(idx, np.full(n, CREEP_MAX), roller_speed)
+        slip_gross = ok & (np.abs(mu_c) >= mu_max)
+        gross = gross | slip_gross
+        ok = ~gross
+        sel = np.flatnonzero(ok)
+        if sel.size:
+            rr = _solve(
+                lambda z, i: problem.line_state(i, creep_from_log(z), roller_speed[i])[0] - mu_c[i],
+                sel.size,
+                (sel,),
+            )
+            slip[sel] = creep_from_log(rr.x)
+            converged[sel] &= rr.converged
+        mu_c_eval, line_diss = problem.line_state(idx, slip, roller_speed)
+        mu_c = np.where(gross, np.nan, mu_c_eval)
+        out_rhs = mu_c_eval * rct - tb  # (E1b)
+    else:
+        out_rhs = rhs
+    s_c = 1.0 - slip
+    roller_out_speed = roller_speed * s_c  # omega_2' r_2
+
+    r3t = problem.r_out / r0
+
+    def out_residual(z, i):
+        st = problem.output_state(i, creep_from_log(z), roller_out_speed[i])
+        return st["mu"] * r2t - r3t[i] * st["chi"] * proj - out_rhs[i]
+
+    ok = ~gross
+    sel = np.flatnonzero(ok)
+    cout = np.zeros(n)
+    if sel.size:
+        f_max = out_residual(np.full(sel.size, _Z_MAX), sel)
+        out_gross = f_max < 0
+        gross[sel[out_gross]] = True
+        sel = sel[~out_gross]
+    if sel.size:
+        rr = _solve(out_residual, sel.size, (sel,), guess=log_from_creep(np.abs(cin[sel]) + CREEP_FLOOR))
+        cout[sel] = creep_from_log(rr.x)
+        converged[sel] &= rr.converged
+    converged &= ~gross
+    outs = problem.output_state(idx, cout, roller_out_speed)
+
+    psi3 = problem.psi_out
+    t_out = outs["mu"] - outs["chi"] * np.sin(psi3)
+    one_minus_cr = (1.0 - cin) * (1.0 - cout)
+    t_in = ins["t"]
+    eff = s_c * one_minus_cr * t_out / t_in
+    speed_ratio = outs["w3"] / w1
+    p_in = Fn * problem.r_in * t_in * w1
+    w2 = roller_speed / problem.r2
+    bearing_torque = tb * Fn * r0
+    bearing_loss = bearing_torque * (w2 + w2 * s_c if v.is_double_roller else w2)
+    diss = ins["res"].dissipation + outs["res"].dissipation + line_diss
+    balance = (1.0 - eff) - (diss + bearing_loss) / p_in
+
+    def mask(a):
+        return np.where(gross, np.nan, a).reshape(problem.shape)
+
+    contacts = []
+    for (Rx, hz, h, _), state, r in ((problem.contacts[0], ins, problem.r_in), (problem.contacts[1], outs, problem.r_out)):
+        contacts.append(
+            ContactResult(
+                semi_axis_rolling=np.broadcast_to(hz.semi_axis_x, (n,)).reshape(problem.shape),
+                semi_axis_transverse=np.broadcast_to(hz.semi_axis_y, (n,)).reshape(problem.shape),
+                max_pressure=np.broadcast_to(hz.max_pressure, (n,)).reshape(problem.shape),
+                film_thickness=np.broadcast_to(h, (n,)).reshape(problem.shape),
+                traction_coefficient=mask(state["mu"]),
+                spin_moment_coefficient=mask(state["chi"]),
+                lateral_force_coefficient=mask(state["res"].force_y / Fn),
+                dissipation=mask(state["res"].dissipation),
+            )
+        )
+    roller_contact = None
+    if v.is_double_roller:
+        lc, h_line, _ = problem.line
+        roller_contact = ContactResult(
+            semi_axis_rolling=np.broadcast_to(lc.half_width, (n,)).reshape(problem.shape),
+            semi_axis_transverse=np.full(problem.shape, v.roller_contact_length / 2.0),
+            max_pressure=np.broadcast_to(lc.max_pressure, (n,)).reshape(problem.shape),
+            film_thickness=np.asarray(h_line).reshape(problem.shape),
+            traction_coefficient=mu_c.reshape(problem.shape),
+            spin_moment_coefficient=None,
+            lateral_force_coefficient=None,
+            dissipation=mask(line_diss),
+        )
+    # from-creep mode (no target): the input torque is that of the input contact even when a
+    # downstream contact slips; solve mode in gross slip: report the requested torque.
+    t_in_report = np.where(np.isnan(t_in_target), t_in, np.where(gross, t_in_target, t_in))
+    if np.any(converged != ~gross):
+        warnings.warn(
+            f"{v.name}: {int(np.sum(converged != ~gross))} operating point(s) did not converge",
+            RuntimeWarning,
+            stacklevel=3,
+        )
+    return OperatingPoint(
+        variator=v.name,
+        geometric_ratio=problem.ratio.reshape(problem.shape),
+        tilt_angle=problem.tilt.reshape(problem.shape),
+        input_torque_coefficient=t_in_report.reshape(problem.shape),
+        output_torque_coefficient=mask(t_out),
+        efficiency=mask(eff),
+        speed_ratio=mask(speed_ratio),
+        creep_in=mask(cin),
+        creep_out=mask(cout),
+        creep_total=mask(1.0 - one_minus_cr),
+        roller_slip=mask(s_c),
+        spin_in=mask(ins["spin"]),
+        spin_out=mask(outs["spin"]),
+        input_contact=contacts[0],
+        output_contact=contacts[1],
+        roller_contact=roller_contact,
+        bearing_loss=mask(bearing_loss),
+        input_power=mask(p_in),
+        power_balance_error=mask(balance),
+        converged=converged.reshape(problem.shape),
+        gross_slip=gross.reshape(problem.shape),
+        reverse=problem.reverse,
+        normal_load=problem.normal_load,
+        input_speed=problem.input_speed,
+    )
+
+
+def solve_operating_point(
+    variator: Variator,
+    geometric_ratio,
+    input_torque_coefficient,
+    *,
+    normal_load: float = DEFAULT_NORMAL_LOAD,
+    input_speed: float = DEFAULT_INPUT_SPEED,
+    reverse: bool = False,
+    options: ModelOptions | None = None,
+) -> OperatingPoint:
+    """Solve the steady operating point(s) of a variator for given input torque coefficients.
+
+    Parameters
+    ----------
+    variator : Variator
+    geometric_ratio : array_like
+        :math:`s_{rID}` within ``variator.ratio_range``. [-]
+    input_torque_coefficient : array_like
+        :math:`t_{in} = T_{in}/(m n F_N r_{in})`, >= 0; broadcast with ``geometric_ratio``. [-]
+    normal_load : float
+        :math:`F_N` of each roller–disc contact. [N]
+    input_speed : float
+        :math:`\\omega_{in}`, speed of the power-input disc. [rad/s]
+    reverse : bool
+        Power from disc B to disc A (see module docstring).
+    options : ModelOptions, optional
+
+    Returns
+    -------
+    OperatingPoint
+        A torque above the traction limit gives ``gross_slip = True`` and NaN results.
+
+    Examples
+    --------
+    >>> from toroidal.variator.presets import DFTV
+    >>> op = solve_operating_point(DFTV, 1.25, 0.05, options=ModelOptions(bearing_losses=False))
+    >>> round(float(op.efficiency), 3)
+    0.985
+    """
+    options = options or ModelOptions()
+    t_in = check_finite("input_torque_coefficient", input_torque_coefficient)
+    if np.any(t_in < 0):
+        from toroidal.errors import InputError
+
+        raise InputError("input_torque_coefficient", float(t_in[t_in < 0].flat[0]), "a finite number >= 0")
+    ratio, t_in = np.broadcast_arrays(check_finite("geometric_ratio", geometric_ratio), t_in)
+    problem = _Problem(variator, ratio, normal_load, input_speed, reverse, options)
+    target = np.ravel(t_in).astype(float)
+    n = target.size
+    idx = np.arange(n)
+    t_max = problem.input_state(idx, np.full(n, CREEP_MAX))["t"]
+    gross = target >= t_max
+    creep = np.zeros(n)
+    sel = np.flatnonzero(~gross)
+    if sel.size:
+        rr = _solve(lambda z, i: problem.input_state(i, creep_from_log(z))["t"] - target[i], sel.size, (sel,))
+        creep[sel] = creep_from_log(rr.x)
+        bad = ~rr.converged
+        if bad.any():  # counted as not converged through NaN creep
+            creep[sel[bad]] = np.nan
+    return _finish(problem, target, creep, gross)
+
+
+def operating_point_from_input_creep(
+    variator: Variator,
+    geometric_ratio,
+    creep_in,
+    *,
+    normal_load: float = DEFAULT_NORMAL_LOAD,
+    input_speed: float = DEFAULT_INPUT_SPEED,
+    reverse: bool = False,
+    options: ModelOptions | None = None,
+) -> OperatingPoint:
+    """Operating point(s) parametrised by the input creep instead of the input torque.
+
+    The input torque follows directly from the input contact (no root solve); used for
+    traction curves and efficiency optimisation. Parameters as
+    :func:`solve_operating_point`, with ``creep_in`` in (0, ``CREEP_MAX``]. [-]
+    """
+    options = options or ModelOptions()
+    ratio, creep = np.broadcast_arrays(check_finite("geometric_ratio", geometric_ratio), check_finite("creep_in", creep_in))
+    problem = _Problem(variator, ratio, normal_load, input_speed, reverse, options)
+    creep = np.ravel(creep).astype(float)
+    return _finish(problem, np.full(creep.size, np.nan), creep, np.zeros(creep.size, dtype=bool))
