@@ -1,5 +1,207 @@
-"""Variator subcommands: ``point``, ``curve``, ``optimal-efficiency`` (filled in by the core issue)."""
+"""Variator subcommands: ``point``, ``curve``, ``optimal-efficiency``.
+
+Boundary only: parse flags (non-SI units converted here, once), call one library
+function, print a table or one JSON object.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+
+from toroidal.errors import InputError, check_finite, check_positive
+from toroidal.io.config import resolve_variator
+from toroidal.io.records import json_ready, operating_point_record
+from toroidal.variator.curves import optimal_efficiency, traction_curve
+from toroidal.variator.performance import ModelOptions, solve_operating_point
+
+RPM = 2.0 * math.pi / 60.0
+#: Library field names -> the flag a CLI user typed.
+_FLAGS = {
+    "geometric_ratio": "--ratio",
+    "input_torque_coefficient": "--input-torque-coefficient",
+    "variator": "--variator",
+}
 
 
-def register(subparsers) -> None:  # pragma: no cover - replaced by the core implementation
-    pass
+def register(subparsers) -> None:
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--variator", required=True, help="shtv, sftv, dftv, or a variator TOML file")
+    common.add_argument("--normal-load-n", type=float, default=20000.0, help="roller-disc normal load [N] (default 20000)")
+    common.add_argument("--input-speed-rpm", type=float, default=2000.0, help="input disc speed [rpm] (default 2000)")
+    common.add_argument("--no-bearing-losses", action="store_true", help="leave out the roller bearing friction")
+    common.add_argument(
+        "--spin-projection", choices=("cos", "sin"), default="cos",
+        help="spin moment projection in the roller equilibrium: cos(theta_r) (default) or the article's printed sin",
+    )
+    common.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+
+    p = subparsers.add_parser("point", parents=[common], help="solve one operating point")
+    p.add_argument("--ratio", type=float, required=True, help="geometric ratio s_rID = r1/r3")
+    p.add_argument("--input-torque-coefficient", type=float, required=True, help="t_in = T_in/(m n F_N r1)")
+    p.add_argument("--reverse", action="store_true", help="power flows from disc B to disc A")
+    p.set_defaults(func=_point)
+
+    c = subparsers.add_parser("curve", parents=[common], help="traction and efficiency curve at one ratio (Figs. 4-5)")
+    c.add_argument("--ratio", type=float, required=True, help="geometric ratio s_rID")
+    c.add_argument("--points", type=int, default=25, help="number of points (default 25)")
+    c.add_argument("--reverse", action="store_true", help="power flows from disc B to disc A")
+    c.set_defaults(func=_curve)
+
+    o = subparsers.add_parser("optimal-efficiency", parents=[common], help="efficiency at optimal t_in vs ratio (Fig. 6)")
+    o.add_argument("--ratios", default="0.5,0.75,1,1.5,2", help="comma-separated geometric ratios (default 0.5,0.75,1,1.5,2)")
+    o.add_argument("--reverse", action="store_true", help="power flows from disc B to disc A")
+    o.set_defaults(func=_optimal)
+
+
+def _setup(args):
+    check_positive("--normal-load-n", args.normal_load_n)
+    check_positive("--input-speed-rpm", args.input_speed_rpm)
+    variator = resolve_variator(args.variator)
+    options = ModelOptions(bearing_losses=not args.no_bearing_losses, spin_projection=args.spin_projection)
+    kw = dict(normal_load=args.normal_load_n, input_speed=args.input_speed_rpm * RPM, reverse=args.reverse, options=options)
+    return variator, kw
+
+
+def _flagged(func):
+    """Re-raise input errors under the CLI flag name the user typed."""
+
+    def wrapper(args):
+        try:
+            return func(args)
+        except InputError as exc:
+            if exc.field in _FLAGS:
+                raise InputError(_FLAGS[exc.field], exc.value, exc.allowed) from None
+            raise
+
+    return wrapper
+
+
+def _print_json(obj) -> None:
+    print(json.dumps(json_ready(obj), indent=2, allow_nan=False))
+
+
+def _fmt(value, spec=".6g") -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float) and not math.isfinite(value):
+        return "-"
+    return format(value, spec) if isinstance(value, (int, float)) else str(value)
+
+
+def _table(rows, headers) -> str:
+    cells = [[_fmt(v) for v in row] for row in rows]
+    widths = [max(len(h), *(len(r[i]) for r in cells)) for i, h in enumerate(headers)]
+    lines = ["  ".join(h.rjust(w) for h, w in zip(headers, widths)), "  ".join("-" * w for w in widths)]
+    lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells]
+    return "\n".join(lines)
+
+
+@_flagged
+def _point(args) -> int:
+    check_finite("--ratio", args.ratio)
+    check_finite("--input-torque-coefficient", args.input_torque_coefficient)
+    variator, kw = _setup(args)
+    op = solve_operating_point(variator, args.ratio, args.input_torque_coefficient, **kw)
+    rec = operating_point_record(op)
+    if args.json:
+        _print_json(rec)
+        return 0
+    scalars = [
+        ("geometric ratio s_rID", rec["geometric_ratio"]),
+        ("tilt angle [deg]", math.degrees(rec["tilt_angle_rad"])),
+        ("input torque coefficient t_in", rec["input_torque_coefficient"]),
+        ("output torque coefficient t_out", rec["output_torque_coefficient"]),
+        ("efficiency", rec["efficiency"]),
+        ("speed ratio s_r", rec["speed_ratio"]),
+        ("creep in / out / total", f"{_fmt(rec['creep_in'])} / {_fmt(rec['creep_out'])} / {_fmt(rec['creep_total'])}"),
+        ("roller slip s_c", rec["roller_slip"]),
+        ("spin in / out", f"{_fmt(rec['spin_in'])} / {_fmt(rec['spin_out'])}"),
+        ("bearing loss per roller set [W]", rec["bearing_loss_w"]),
+        ("power balance error", rec["power_balance_error"]),
+        ("gross slip", rec["gross_slip"]),
+        ("converged", rec["converged"]),
+    ]
+    print(f"{variator.name}: operating point" + (" (reverse power flow)" if args.reverse else ""))
+    width = max(len(k) for k, _ in scalars)
+    for key, value in scalars:
+        print(f"  {key.ljust(width)}  {_fmt(value)}")
+    rows = []
+    for name, c in rec["contacts"].items():
+        rows.append([
+            name, c["semi_axis_rolling_m"] * 1e3, c["semi_axis_transverse_m"] * 1e3, c["max_pressure_pa"] / 1e9,
+            c["film_thickness_m"] * 1e6, c["traction_coefficient"], c.get("spin_moment_coefficient"), c["dissipation_w"],
+        ])
+    print()
+    print(_table(rows, ["contact", "a [mm]", "b [mm]", "p_max [GPa]", "h_c [um]", "mu", "chi", "dissipation [W]"]))
+    return 0
+
+
+@_flagged
+def _curve(args) -> int:
+    check_finite("--ratio", args.ratio)
+    if args.points < 2:
+        raise InputError("--points", args.points, "a whole number >= 2")
+    variator, kw = _setup(args)
+    curve = traction_curve(variator, args.ratio, points=args.points, **kw)
+    points = [
+        {"input_torque_coefficient": ti, "output_torque_coefficient": to, "creep_total": cr, "efficiency": e}
+        for ti, to, cr, e in zip(
+            curve.input_torque_coefficient.tolist(), curve.output_torque_coefficient.tolist(),
+            curve.creep_total.tolist(), curve.efficiency.tolist(),
+        )
+    ]
+    if args.json:
+        _print_json({
+            "variator": curve.variator,
+            "geometric_ratio": curve.geometric_ratio,
+            "saturation_output_torque_coefficient": curve.saturation_output_torque_coefficient,
+            "saturation_input_torque_coefficient": curve.saturation_input_torque_coefficient,
+            "points": points,
+        })
+        return 0
+    print(f"{curve.variator}: traction curve at s_rID = {curve.geometric_ratio:g}")
+    print(f"  saturation t_out = {curve.saturation_output_torque_coefficient:.5f} (t_in = {curve.saturation_input_torque_coefficient:.5f})")
+    print()
+    print(_table([[p["input_torque_coefficient"], p["output_torque_coefficient"], p["creep_total"], p["efficiency"]] for p in points],
+                 ["t_in", "t_out", "creep total", "efficiency"]))
+    return 0
+
+
+def _parse_ratios(text: str) -> np.ndarray:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise InputError("--ratios", text, "comma-separated numbers, e.g. 0.5,1,2") from None
+    if not values:
+        raise InputError("--ratios", text, "at least one ratio")
+    return check_finite("--ratios", values)
+
+
+@_flagged
+def _optimal(args) -> int:
+    ratios = _parse_ratios(args.ratios)
+    variator, kw = _setup(args)
+    try:
+        curve = optimal_efficiency(variator, ratios, **kw)
+    except InputError as exc:
+        if exc.field == "geometric_ratio":
+            raise InputError("--ratios", exc.value, exc.allowed) from None
+        raise
+    points = [
+        {"geometric_ratio": s, "efficiency": e, "input_torque_coefficient": t}
+        for s, e, t in zip(curve.geometric_ratio.tolist(), curve.efficiency.tolist(), curve.input_torque_coefficient.tolist())
+    ]
+    if args.json:
+        _print_json({"variator": curve.variator, "reverse": curve.reverse, "points": points})
+        return 0
+    flow = "reverse" if curve.reverse else "forward"
+    print(f"{curve.variator}: optimal efficiency ({flow} power flow)")
+    print(_table([[p["geometric_ratio"], p["efficiency"], p["input_torque_coefficient"]] for p in points],
+                 ["s_rID", "efficiency", "optimal t_in"]))
+    return 0

@@ -30,7 +30,7 @@ DEFAULT_LINE_ORDER = 48
 
 @dataclass(frozen=True, eq=False)
 class DiscQuadrature:
-    """Polar product rule on the unit disc with a state-dependent radial split.
+    r"""Polar product rule on the unit disc with a state-dependent radial split.
 
     The radial integral is split at a radius :math:`\rho_s` (chosen per contact state:
     the radius of the spin pole, where the direction of sliding jumps) and each part
@@ -61,7 +61,7 @@ class DiscQuadrature:
         return self.n_radial * self.n_angular
 
     def radial_rule(self, split_radius):
-        """Radial nodes and weights for split radii ``split_radius`` (shape (n,)).
+        r"""Radial nodes and weights for split radii ``split_radius`` (shape (n,)).
 
         Returns
         -------

@@ -1,0 +1,108 @@
+"""Traction integrals: closed-form limits, symmetries, the dissipation identity (tiers 1 and 3)."""
+
+import numpy as np
+import numpy.testing as npt
+import pytest
+
+from toroidal.contact.quadrature import disc_quadrature, line_quadrature
+from toroidal.contact.reference import (
+    newtonian_creep_force,
+    newtonian_spin_moment,
+    saturated_traction_coefficient,
+)
+from toroidal.contact.traction import ellipse_integrals, line_traction
+from toroidal.rheology.fluids import TABLE1_FLUID, Lubricant
+
+A, B, P0, H = 1.25e-3, 3.37e-3, 2.27e9, 0.33e-6
+FN = 2 * np.pi * A * B * P0 / 3
+
+#: Pressure-independent viscosity (Roelands index -> 0) and a limiting stress so large
+#: that the Bair–Winer law never leaves its Newtonian branch.
+NEWTONIAN = Lubricant("newtonian", 0.05, 1e-12, 1e-12, 1e15, 0.0, 1.96e8, 6.31e-5)
+
+
+@pytest.mark.parametrize("sliding, spin", [(0.3, 0.0), (0.0, 40.0), (0.2, -25.0), (-0.01, 300.0)])
+def test_newtonian_limit_closed_form(sliding, spin):
+    res = ellipse_integrals(A, B, P0, H, sliding, spin, NEWTONIAN)
+    eta = NEWTONIAN.viscosity_ambient
+    # The integrands are polynomials of degree 2 in (x, y): the rule integrates them exactly
+    # on each radial segment, so only rounding (and the 1e-12 Roelands index) is left.
+    npt.assert_allclose(res.force_x, newtonian_creep_force(eta, sliding, A, B, H), rtol=1e-9, atol=1e-12)
+    npt.assert_allclose(res.spin_moment, newtonian_spin_moment(eta, spin, A, B, H), rtol=1e-9, atol=1e-15)
+    npt.assert_allclose(res.force_y, 0.0, atol=1e-12 * (abs(res.force_x[0]) + 1))
+
+
+def test_fully_saturated_limit_at_zero_spin():
+    res = ellipse_integrals(A, B, P0, H, -1e5, 0.0, TABLE1_FLUID)
+    mu = -res.force_x / FN
+    expected = saturated_traction_coefficient(TABLE1_FLUID.limiting_shear_stress_ambient, TABLE1_FLUID.limiting_shear_stress_slope, A, B, FN)
+    # the rule is exact for the Hertz pressure integral (p ~ u), so the limit holds to rounding
+    npt.assert_allclose(mu, expected, rtol=1e-12)
+
+
+def test_traction_saturates_monotonically_towards_the_limit():
+    creep = np.geomspace(1e-6, 0.5, 40)
+    res = ellipse_integrals(A, B, P0, H, -creep * 11.5, -0.18 * 209.4, TABLE1_FLUID)
+    mu = -res.force_x / FN
+    assert np.all(np.diff(mu) > 0)
+    limit = saturated_traction_coefficient(2e7, 0.085, A, B, FN)
+    assert mu[-1] < limit and mu[-1] > 0.97 * limit
+
+
+@pytest.mark.parametrize("sliding", [-0.05, -0.005, 0.0, 0.02])
+def test_symmetries_in_spin(sliding):
+    plus = ellipse_integrals(A, B, P0, H, sliding, 35.0, TABLE1_FLUID)
+    minus = ellipse_integrals(A, B, P0, H, sliding, -35.0, TABLE1_FLUID)
+    scale = TABLE1_FLUID.limiting_shear_stress(P0) * np.pi * A * B
+    # mu even and chi odd in the spin; the rule is symmetric under y -> -y, so to rounding
+    npt.assert_allclose(minus.force_x, plus.force_x, rtol=1e-12, atol=1e-12 * scale)
+    npt.assert_allclose(minus.spin_moment, -plus.spin_moment, rtol=1e-12, atol=1e-15 * scale)
+    npt.assert_allclose([plus.force_y, minus.force_y], 0.0, atol=1e-12 * scale)
+
+
+def test_traction_odd_in_creep():
+    f = ellipse_integrals(A, B, P0, H, 0.03, 20.0, TABLE1_FLUID)
+    g = ellipse_integrals(A, B, P0, H, -0.03, -20.0, TABLE1_FLUID)
+    npt.assert_allclose([g.force_x, g.spin_moment], [-f.force_x, -f.spin_moment], rtol=1e-12)
+    npt.assert_allclose(g.dissipation, f.dissipation, rtol=1e-12)
+
+
+def test_dissipation_of_uniform_sliding_is_force_times_speed():
+    s0 = -0.04
+    res = ellipse_integrals(A, B, P0, H, s0, 0.0, TABLE1_FLUID)
+    npt.assert_allclose(res.dissipation, res.force_x * s0, rtol=1e-12)
+
+
+@pytest.mark.parametrize("shape", [(), (5,), (2, 3)])
+def test_kernel_broadcasts_and_batches_like_single_calls(shape):
+    rng = np.random.default_rng(3)
+    s0 = rng.uniform(-0.2, 0.2, size=shape)
+    w = rng.uniform(-60, 60, size=shape)
+    batch = ellipse_integrals(A, B, P0, H, s0, w, TABLE1_FLUID)
+    flat_s0, flat_w = np.ravel(s0), np.ravel(w)
+    single = [ellipse_integrals(A, B, P0, H, a, b, TABLE1_FLUID).force_x[0] for a, b in zip(flat_s0, flat_w)]
+    npt.assert_allclose(batch.force_x, single, rtol=1e-13)
+
+
+def test_line_traction_limits():
+    q = line_quadrature()
+    b, h, w = 0.48e-3, 0.16e-6, 2e6
+    pH = 2 * w / (np.pi * b)  # Hertz: the pressure integrates to the load per length
+    # Newtonian: mu = eta dv 2 b / (h w); sign follows the sliding
+    mu, diss = line_traction(b, pH, h, -0.2, w, NEWTONIAN, q)
+    npt.assert_allclose(mu, -NEWTONIAN.viscosity_ambient * 0.2 * 2 * b / (h * w), rtol=1e-9)
+    npt.assert_allclose(diss, abs(mu) * w * 0.2, rtol=1e-12)
+    # saturated: mu = a + tau_L0 2 b / w (int p dx = w exactly for the Hertz profile)
+    mu, _ = line_traction(b, pH, h, 1e5, w, TABLE1_FLUID, q)
+    npt.assert_allclose(mu, 0.085 + 2e7 * 2 * b / w, rtol=1e-12)
+
+
+def test_quadrature_rules_integrate_known_moments():
+    q = disc_quadrature()
+    u, rho, wr = q.radial_rule(np.array([0.3, 0.8]))
+    # area of the unit disc, and the Hertz profile integral 2 pi / 3
+    npt.assert_allclose(wr.sum(axis=1) * q.n_angular, np.pi, rtol=1e-13)
+    npt.assert_allclose((wr * u).sum(axis=1) * q.n_angular, 2 * np.pi / 3, rtol=1e-13)
+    lq = line_quadrature()
+    npt.assert_allclose(lq.weight.sum(), 2.0, rtol=1e-12)
+    npt.assert_allclose(lq.weight @ lq.pressure_factor, np.pi / 2, rtol=1e-13)
