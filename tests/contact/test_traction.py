@@ -10,7 +10,7 @@ from toroidal.contact.reference import (
     newtonian_spin_moment,
     saturated_traction_coefficient,
 )
-from toroidal.contact.traction import ellipse_integrals, line_traction
+from toroidal.contact.traction import BACKENDS, ellipse_integrals, line_traction
 from toroidal.rheology.fluids import TABLE1_FLUID, Lubricant
 
 A, B, P0, H = 1.25e-3, 3.37e-3, 2.27e9, 0.33e-6
@@ -21,9 +21,15 @@ FN = 2 * np.pi * A * B * P0 / 3
 NEWTONIAN = Lubricant("newtonian", 0.05, 1e-12, 1e-12, 1e15, 0.0, 1.96e8, 6.31e-5)
 
 
+@pytest.fixture(params=BACKENDS)
+def backend(request):
+    """Every kernel test runs on the compiled and on the numpy implementation (STYLE.md P5)."""
+    return request.param
+
+
 @pytest.mark.parametrize("sliding, spin", [(0.3, 0.0), (0.0, 40.0), (0.2, -25.0), (-0.01, 300.0)])
-def test_newtonian_limit_closed_form(sliding, spin):
-    res = ellipse_integrals(A, B, P0, H, sliding, spin, NEWTONIAN)
+def test_newtonian_limit_closed_form(sliding, spin, backend):
+    res = ellipse_integrals(A, B, P0, H, sliding, spin, NEWTONIAN, backend=backend)
     eta = NEWTONIAN.viscosity_ambient
     # The integrands are polynomials of degree 2 in (x, y): the rule integrates them exactly
     # on each radial segment, so only rounding (and the 1e-12 Roelands index) is left.
@@ -32,17 +38,17 @@ def test_newtonian_limit_closed_form(sliding, spin):
     npt.assert_allclose(res.force_y, 0.0, atol=1e-12 * (abs(res.force_x[0]) + 1))
 
 
-def test_fully_saturated_limit_at_zero_spin():
-    res = ellipse_integrals(A, B, P0, H, -1e5, 0.0, TABLE1_FLUID)
+def test_fully_saturated_limit_at_zero_spin(backend):
+    res = ellipse_integrals(A, B, P0, H, -1e5, 0.0, TABLE1_FLUID, backend=backend)
     mu = -res.force_x / FN
     expected = saturated_traction_coefficient(TABLE1_FLUID.limiting_shear_stress_ambient, TABLE1_FLUID.limiting_shear_stress_slope, A, B, FN)
     # the rule is exact for the Hertz pressure integral (p ~ u), so the limit holds to rounding
     npt.assert_allclose(mu, expected, rtol=1e-12)
 
 
-def test_traction_saturates_monotonically_towards_the_limit():
+def test_traction_saturates_monotonically_towards_the_limit(backend):
     creep = np.geomspace(1e-6, 0.5, 40)
-    res = ellipse_integrals(A, B, P0, H, -creep * 11.5, -0.18 * 209.4, TABLE1_FLUID)
+    res = ellipse_integrals(A, B, P0, H, -creep * 11.5, -0.18 * 209.4, TABLE1_FLUID, backend=backend)
     mu = -res.force_x / FN
     assert np.all(np.diff(mu) > 0)
     limit = saturated_traction_coefficient(2e7, 0.085, A, B, FN)
@@ -50,9 +56,9 @@ def test_traction_saturates_monotonically_towards_the_limit():
 
 
 @pytest.mark.parametrize("sliding", [-0.05, -0.005, 0.0, 0.02])
-def test_symmetries_in_spin(sliding):
-    plus = ellipse_integrals(A, B, P0, H, sliding, 35.0, TABLE1_FLUID)
-    minus = ellipse_integrals(A, B, P0, H, sliding, -35.0, TABLE1_FLUID)
+def test_symmetries_in_spin(sliding, backend):
+    plus = ellipse_integrals(A, B, P0, H, sliding, 35.0, TABLE1_FLUID, backend=backend)
+    minus = ellipse_integrals(A, B, P0, H, sliding, -35.0, TABLE1_FLUID, backend=backend)
     scale = TABLE1_FLUID.limiting_shear_stress(P0) * np.pi * A * B
     # mu even and chi odd in the spin; the rule is symmetric under y -> -y, so to rounding
     npt.assert_allclose(minus.force_x, plus.force_x, rtol=1e-12, atol=1e-12 * scale)
@@ -60,27 +66,27 @@ def test_symmetries_in_spin(sliding):
     npt.assert_allclose([plus.force_y, minus.force_y], 0.0, atol=1e-12 * scale)
 
 
-def test_traction_odd_in_creep():
-    f = ellipse_integrals(A, B, P0, H, 0.03, 20.0, TABLE1_FLUID)
-    g = ellipse_integrals(A, B, P0, H, -0.03, -20.0, TABLE1_FLUID)
+def test_traction_odd_in_creep(backend):
+    f = ellipse_integrals(A, B, P0, H, 0.03, 20.0, TABLE1_FLUID, backend=backend)
+    g = ellipse_integrals(A, B, P0, H, -0.03, -20.0, TABLE1_FLUID, backend=backend)
     npt.assert_allclose([g.force_x, g.spin_moment], [-f.force_x, -f.spin_moment], rtol=1e-12)
     npt.assert_allclose(g.dissipation, f.dissipation, rtol=1e-12)
 
 
-def test_dissipation_of_uniform_sliding_is_force_times_speed():
+def test_dissipation_of_uniform_sliding_is_force_times_speed(backend):
     s0 = -0.04
-    res = ellipse_integrals(A, B, P0, H, s0, 0.0, TABLE1_FLUID)
+    res = ellipse_integrals(A, B, P0, H, s0, 0.0, TABLE1_FLUID, backend=backend)
     npt.assert_allclose(res.dissipation, res.force_x * s0, rtol=1e-12)
 
 
 @pytest.mark.parametrize("shape", [(), (5,), (2, 3)])
-def test_kernel_broadcasts_and_batches_like_single_calls(shape):
+def test_kernel_broadcasts_and_batches_like_single_calls(shape, backend):
     rng = np.random.default_rng(3)
     s0 = rng.uniform(-0.2, 0.2, size=shape)
     w = rng.uniform(-60, 60, size=shape)
-    batch = ellipse_integrals(A, B, P0, H, s0, w, TABLE1_FLUID)
+    batch = ellipse_integrals(A, B, P0, H, s0, w, TABLE1_FLUID, backend=backend)
     flat_s0, flat_w = np.ravel(s0), np.ravel(w)
-    single = [ellipse_integrals(A, B, P0, H, a, b, TABLE1_FLUID).force_x[0] for a, b in zip(flat_s0, flat_w)]
+    single = [ellipse_integrals(A, B, P0, H, a, b, TABLE1_FLUID, backend=backend).force_x[0] for a, b in zip(flat_s0, flat_w)]
     npt.assert_allclose(batch.force_x, single, rtol=1e-13)
 
 
@@ -106,3 +112,19 @@ def test_quadrature_rules_integrate_known_moments():
     lq = line_quadrature()
     npt.assert_allclose(lq.weight.sum(), 2.0, rtol=1e-12)
     npt.assert_allclose(lq.weight @ lq.pressure_factor, np.pi / 2, rtol=1e-13)
+
+
+def test_compiled_and_numpy_kernels_agree():
+    rng = np.random.default_rng(7)
+    n = 500
+    args = (
+        rng.uniform(0.5e-3, 2e-3, n), rng.uniform(0.5e-3, 4e-3, n), rng.uniform(0.5e9, 3.5e9, n),
+        rng.uniform(0.1e-6, 0.5e-6, n), rng.uniform(-0.5, 0.5, n), rng.uniform(-300, 300, n),
+    )
+    a = ellipse_integrals(*args, TABLE1_FLUID, backend="numba")
+    b = ellipse_integrals(*args, TABLE1_FLUID, backend="numpy")
+    scale = np.abs(b.force_x) + np.abs(b.force_y) + 1.0
+    # same nodes, same operations up to summation order: agreement to rounding
+    np.testing.assert_allclose(a.force_x, b.force_x, rtol=1e-11, atol=1e-11 * scale.max())
+    np.testing.assert_allclose(a.spin_moment, b.spin_moment, rtol=1e-11, atol=1e-14)
+    np.testing.assert_allclose(a.dissipation, b.dissipation, rtol=1e-11)

@@ -23,7 +23,7 @@ __all__ = ["DiscQuadrature", "LineQuadrature", "disc_quadrature", "line_quadratu
 #: Default (radial, angular) order of the disc rule. Chosen by the convergence study in
 #: ``tests/contact/test_quadrature_convergence.py``: traction, spin moment, creep and
 #: efficiency within 0.1 % of the converged reference (``tests/reference_data``).
-DEFAULT_DISC_ORDER = (48, 32)
+DEFAULT_DISC_ORDER = (48, 48)
 #: Default order of the line-contact rule (smooth integrand in the angle variable).
 DEFAULT_LINE_ORDER = 48
 

@@ -22,6 +22,8 @@ broadcast over the angular nodes.
 
 from __future__ import annotations
 
+import importlib.util
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,6 +31,8 @@ import numpy as np
 from toroidal.contact.quadrature import LineQuadrature, disc_quadrature, line_quadrature
 
 __all__ = [
+    "BACKENDS",
+    "default_backend",
     "EllipseIntegrals",
     "ellipse_integrals",
     "line_traction",
@@ -41,6 +45,26 @@ _CHUNK_VALUES = 1 << 16
 #: from Newtonian (low pressure at the edge) to plastic; best of 0.5/0.8/0.9/0.95 in the
 #: convergence study of tests/contact/test_quadrature.py.
 _DEFAULT_SPLIT = 0.8
+
+
+#: Implementations of :func:`ellipse_integrals`.
+BACKENDS = ("numba", "numpy")
+
+
+def default_backend() -> str:
+    """``"numba"`` if numba imports and ``TOROIDAL_BACKEND`` is not ``"numpy"``, else ``"numpy"``."""
+    if os.environ.get("TOROIDAL_BACKEND", "").lower() == "numpy":
+        return "numpy"
+    return "numba" if importlib.util.find_spec("numba") is not None else "numpy"
+
+
+def _use_compiled(backend, lubricant) -> bool:
+    from toroidal.rheology.fluids import Lubricant
+
+    backend = backend or default_backend()
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    return backend == "numba" and type(lubricant) is Lubricant
 
 
 @dataclass(frozen=True)
@@ -66,7 +90,8 @@ class EllipseIntegrals:
 
 
 def ellipse_integrals(
-    semi_axis_x, semi_axis_y, max_pressure, film_thickness, sliding_speed, spin_speed, lubricant, quadrature=None
+    semi_axis_x, semi_axis_y, max_pressure, film_thickness, sliding_speed, spin_speed, lubricant, quadrature=None,
+    backend=None,
 ) -> EllipseIntegrals:
     """Integrate the film shear over a batch of elliptical contacts.
 
@@ -85,6 +110,9 @@ def ellipse_integrals(
     lubricant : toroidal.rheology.fluids.Lubricant
     quadrature : DiscQuadrature, optional
         Default :func:`~toroidal.contact.quadrature.disc_quadrature` ().
+    backend : {"numba", "numpy"}, optional
+        Default: :func:`default_backend` (compiled where numba is installed and the
+        lubricant is a :class:`~toroidal.rheology.fluids.Lubricant`).
 
     Returns
     -------
@@ -105,6 +133,10 @@ def ellipse_integrals(
     with np.errstate(divide="ignore", invalid="ignore"):
         pole = np.abs(s_all / (w_all * b_all))
     split_all = np.where(pole < 1.0, pole, _DEFAULT_SPLIT)
+    if _use_compiled(backend, lubricant):
+        from toroidal.contact.traction_numba import ellipse_integrals_compiled
+
+        return EllipseIntegrals(*ellipse_integrals_compiled(a_all, b_all, p_all, h_all, s_all, w_all, split_all, q, lubricant))
     out = np.empty((4, n))
     step = max(1, _CHUNK_VALUES // q.size)
     cos_phi, sin_phi = q.cos_angle, q.sin_angle
