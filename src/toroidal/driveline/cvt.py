@@ -1,0 +1,173 @@
+"""The variator as seen by the KERS: ratio range and efficiency in both power-flow directions.
+
+The KERS uses the *optimal-efficiency* curve of each variator (article Fig. 6; MODEL.md 4.4
+and 5 item 17): the clamping force is assumed to be tuned so that the variator always works
+at the input-torque coefficient of best efficiency, so the efficiency depends on the ratio
+only. :class:`VariatorEfficiency` holds that curve on a set of ratio nodes, forward (power
+from disk A, clutch side, to disk B, flywheel side: recovery) and reverse (B to A: boost), at
+the same ratio :math:`s_r = \\omega_B / \\omega_A`, and interpolates linearly in the ratio.
+
+The curves of the article's three variators come from the physics core
+(:func:`toroidal.variator.curves.optimal_efficiency`) and are computed once per variator per
+process (:func:`functools.lru_cache`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from toroidal.errors import InputError, check_in_range, check_positive
+
+__all__ = ["VariatorEfficiency", "variator_efficiency", "DEFAULT_RATIO_NODES"]
+
+#: Ratio nodes used for the curves of the physics core (uniform in the ratio). [-]
+DEFAULT_RATIO_NODES = 31
+
+
+def _readonly(values, field: str) -> np.ndarray:
+    try:
+        arr = np.array(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, values, "a 1-D sequence of numbers") from None
+    if arr.ndim != 1:
+        raise InputError(field, f"array of shape {arr.shape}", "a 1-D sequence of numbers")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class VariatorEfficiency:
+    """Efficiency of a variator versus ratio, forward and reverse.
+
+    Parameters
+    ----------
+    name : str
+        Variator name (``"dftv"``, ...).
+    ratio : array_like, shape (n,)
+        Ratio nodes :math:`s_r = \\omega_B/\\omega_A`, strictly increasing, > 0; the first and
+        last set the ratio range. [-]
+    forward : array_like, shape (n,)
+        Efficiency with power flowing A -> B (KERS recovery), in (0, 1]. [-]
+    reverse : array_like, shape (n,)
+        Efficiency with power flowing B -> A (KERS boost), in (0, 1]. [-]
+    torque_capacity : float, optional
+        Largest torque on disk A, > 0; unlimited by default (MODEL.md 4.4: in FTP cycles the
+        city car needs <= ~140 N m, far below the ~500 N m capacity). [N m]
+    source : str, optional
+    """
+
+    name: str
+    ratio: np.ndarray
+    forward: np.ndarray
+    reverse: np.ndarray
+    torque_capacity: float = math.inf
+    source: str = ""
+
+    def __post_init__(self):
+        ratio = _readonly(self.ratio, "ratio")
+        forward = _readonly(self.forward, "forward")
+        reverse = _readonly(self.reverse, "reverse")
+        if ratio.size < 2:
+            raise InputError("ratio", f"{ratio.size} node(s)", "at least two ratio nodes")
+        check_positive("ratio", ratio)
+        if (np.diff(ratio) <= 0).any():
+            raise InputError("ratio", ratio.tolist(), "strictly increasing ratio nodes")
+        for field, arr in (("forward", forward), ("reverse", reverse)):
+            if arr.shape != ratio.shape:
+                raise InputError(field, f"{arr.size} values", f"one efficiency per ratio node ({ratio.size})")
+            check_in_range(f"{field} efficiency", arr, 0.0, 1.0, low_open=True)
+        if self.torque_capacity != math.inf:  # unlimited is allowed; otherwise finite and > 0
+            check_positive("variator_torque_capacity", self.torque_capacity)
+        object.__setattr__(self, "ratio", ratio)
+        object.__setattr__(self, "forward", forward)
+        object.__setattr__(self, "reverse", reverse)
+
+    @property
+    def ratio_range(self) -> tuple[float, float]:
+        """(min, max) ratio. [-]"""
+        return float(self.ratio[0]), float(self.ratio[-1])
+
+    def forward_efficiency(self, ratio):
+        """Efficiency for power A -> B at ``ratio`` (linear interpolation, clamped at the ends). [-]"""
+        return np.interp(ratio, self.ratio, self.forward)
+
+    def reverse_efficiency(self, ratio):
+        """Efficiency for power B -> A at ``ratio`` (linear interpolation, clamped at the ends). [-]"""
+        return np.interp(ratio, self.ratio, self.reverse)
+
+    @classmethod
+    def from_variator(cls, variator, n_ratios: int = DEFAULT_RATIO_NODES) -> VariatorEfficiency:
+        """Optimal-efficiency curves of a physics-core variator, computed once per process.
+
+        Parameters
+        ----------
+        variator : toroidal.variator Variator
+            A frozen (hashable) variator with ``name`` and ``ratio_range``.
+        n_ratios : int, optional
+            Number of ratio nodes, uniform over ``variator.ratio_range``; >= 2.
+
+        Notes
+        -----
+        Calls :func:`toroidal.variator.curves.optimal_efficiency` twice (forward and reverse);
+        that takes of the order of a second, hence the cache.
+        """
+        return _cached_from_variator(variator, int(n_ratios))
+
+    @classmethod
+    def synthetic(
+        cls,
+        name: str = "synthetic",
+        *,
+        peak: float = 0.95,
+        curvature: float = 0.05,
+        skew: float = 0.0,
+        ratio_range: tuple[float, float] = (0.5, 2.0),
+        n_ratios: int = DEFAULT_RATIO_NODES,
+    ) -> VariatorEfficiency:
+        """An analytic stand-in for tests: :math:`\\nu_f(s) = p - c (\\ln s)^2 + k \\ln s`.
+
+        The reverse curve is :math:`\\nu_r(s) = \\nu_f(1/s)`, the symmetry of the article's
+        variators (MODEL.md 1.11).
+        """
+        ratio = np.linspace(ratio_range[0], ratio_range[1], int(n_ratios))
+        log_s = np.log(ratio)
+        return cls(
+            name=name,
+            ratio=ratio,
+            forward=peak - curvature * log_s**2 + skew * log_s,
+            reverse=peak - curvature * log_s**2 - skew * log_s,
+            source=f"synthetic: nu_f = {peak:g} - {curvature:g} (ln s)^2 + {skew:g} ln s; nu_r(s) = nu_f(1/s)",
+        )
+
+
+@functools.lru_cache(maxsize=None)
+def _cached_from_variator(variator, n_ratios: int) -> VariatorEfficiency:
+    from toroidal.variator.curves import optimal_efficiency
+
+    if n_ratios < 2:
+        raise InputError("n_ratios", n_ratios, "an integer >= 2")
+    low, high = variator.ratio_range
+    ratios = np.linspace(low, high, n_ratios)
+    forward = optimal_efficiency(variator, ratios, reverse=False)
+    reverse = optimal_efficiency(variator, ratios, reverse=True)
+    for curve in (forward, reverse):
+        if not np.allclose(curve.geometric_ratio, ratios, rtol=1e-12, atol=0.0):
+            raise InputError("optimal_efficiency geometric_ratio", curve.geometric_ratio.tolist(), f"the requested nodes {ratios.tolist()}")
+    return VariatorEfficiency(
+        name=variator.name,
+        ratio=ratios,
+        forward=forward.efficiency,
+        reverse=reverse.efficiency,
+        source=f"toroidal.variator.curves.optimal_efficiency({variator.name!r}, {n_ratios} ratios in [{low:g}, {high:g}])",
+    )
+
+
+def variator_efficiency(name: str, n_ratios: int = DEFAULT_RATIO_NODES) -> VariatorEfficiency:
+    """The cached optimal-efficiency curves of a named variator (``"shtv"``, ``"sftv"``, ``"dftv"``)."""
+    from toroidal.variator.presets import get_variator
+
+    return VariatorEfficiency.from_variator(get_variator(name), n_ratios)

@@ -1,0 +1,230 @@
+"""The :class:`Vehicle` component and the road load of a vehicle on a drive cycle.
+
+The named default is the article's "typical city car" as proposed in MODEL.md section 4.7
+(the article defers its data to ref. [15], which could not be read).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from toroidal.cycles.cycle import DriveCycle
+from toroidal.driveline import road_load as kernels
+from toroidal.errors import check_choice, check_in_range, check_non_negative, check_positive
+
+__all__ = ["Vehicle", "CITY_CAR", "VEHICLES", "get_vehicle", "RoadLoad", "compute_road_load"]
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Road-load and final-drive parameters of a vehicle (SI units).
+
+    Parameters
+    ----------
+    name : str
+        Short name.
+    mass : float
+        Test mass, including driver and KERS. [kg]
+    drag_area : float
+        :math:`C_d A`. [m^2]
+    rolling_coefficient : float
+        Rolling-resistance coefficient :math:`f_r`, >= 0. [-]
+    wheel_radius : float
+        Rolling radius :math:`R_w`. [m]
+    final_drive_ratio : float
+        :math:`\\tau_{FR} = \\omega_2 / \\omega_{wheel}`. [-]
+    final_drive_efficiency : float
+        :math:`\\eta_{FR}`, in (0, 1]. [-]
+    air_density : float, optional
+        :math:`\\rho`. [kg/m^3]
+    gravity : float, optional
+        :math:`g`. [m/s^2]
+    source : str, optional
+        Where the numbers come from.
+    """
+
+    name: str
+    mass: float
+    drag_area: float
+    rolling_coefficient: float
+    wheel_radius: float
+    final_drive_ratio: float
+    final_drive_efficiency: float
+    air_density: float = 1.20
+    gravity: float = 9.81
+    source: str = ""
+
+    def __post_init__(self):
+        check_positive("mass", self.mass)
+        check_non_negative("drag_area", self.drag_area)
+        check_non_negative("rolling_coefficient", self.rolling_coefficient)
+        check_positive("wheel_radius", self.wheel_radius)
+        check_positive("final_drive_ratio", self.final_drive_ratio)
+        check_in_range("final_drive_efficiency", self.final_drive_efficiency, 0.0, 1.0, low_open=True)
+        check_non_negative("air_density", self.air_density)
+        check_positive("gravity", self.gravity)
+
+    def tractive_force(self, mean_speed, acceleration, grade=0.0):
+        """Wheel force :math:`F_w` for interval mean speeds and accelerations. [N]"""
+        return kernels.tractive_force(
+            self.mass, self.drag_area, self.rolling_coefficient, self.air_density, self.gravity,
+            mean_speed, acceleration, grade,
+        )
+
+    def propshaft_speed(self, mean_speed):
+        """:math:`\\omega_2 = \\tau_{FR} \\bar v / R_w`. [rad/s]"""
+        return kernels.propshaft_speed(mean_speed, self.wheel_radius, self.final_drive_ratio)
+
+    def propshaft_demand_torque(self, wheel_force):
+        """:math:`T_2^{nec}` from the wheel force. [N m]"""
+        return kernels.propshaft_demand_torque(
+            np.asarray(wheel_force, dtype=float) * self.wheel_radius, self.final_drive_ratio, self.final_drive_efficiency
+        )
+
+
+CITY_CAR = Vehicle(
+    name="city_car",
+    mass=1278.0,
+    drag_area=0.70,
+    rolling_coefficient=0.014,
+    wheel_radius=0.29,
+    final_drive_ratio=4.0,
+    final_drive_efficiency=0.97,
+    air_density=1.20,
+    gravity=9.81,
+    source=(
+        "Proposed in MODEL.md 4.7 [P] for the 'typical city car' of Bottiglione et al., Adv. Tribol. 2013, "
+        "doi:10.1155/2013/918387, 5.3 (data in their ref. [15], not available): "
+        "mass 1278 kg so that 1/2 m (60 km/h)^2 = 177.5 kJ = flywheel energy at 24 krpm (the article's own equivalence), "
+        "incl. driver and 25 kg KERS; drag area 0.70 m^2 = Cd 0.33 x A 2.1 m^2 (small car); "
+        "rolling coefficient 0.014 (car tyres incl. bearing drag); wheel radius 0.29 m (175/65 R14); "
+        "final drive 4.0 with efficiency 0.97 (final drive + differential); air 1.20 kg/m^3; g 9.81 m/s^2."
+    ),
+)
+
+#: Named vehicles.
+VEHICLES: dict[str, Vehicle] = {CITY_CAR.name: CITY_CAR}
+
+
+def get_vehicle(name: str) -> Vehicle:
+    """A named vehicle (see :data:`VEHICLES`)."""
+    return VEHICLES[check_choice("vehicle", name, VEHICLES)]
+
+
+@dataclass(frozen=True, eq=False)
+class RoadLoad:
+    """Backward-model demand of a vehicle on a cycle, one entry per interval (SI units).
+
+    Attributes
+    ----------
+    cycle_name : str
+    time : ndarray
+        Start time of each interval. [s]
+    time_step : ndarray
+        Interval length. [s]
+    mean_speed : ndarray
+        :math:`\\bar v`. [m/s]
+    acceleration : ndarray
+        :math:`a`. [m/s^2]
+    wheel_force : ndarray
+        :math:`F_w`. [N]
+    propshaft_speed : ndarray
+        :math:`\\omega_2`. [rad/s]
+    propshaft_torque : ndarray
+        :math:`T_2^{nec}`. [N m]
+    """
+
+    cycle_name: str
+    time: np.ndarray
+    time_step: np.ndarray
+    mean_speed: np.ndarray
+    acceleration: np.ndarray
+    wheel_force: np.ndarray
+    propshaft_speed: np.ndarray
+    propshaft_torque: np.ndarray
+
+    @property
+    def wheel_power(self) -> np.ndarray:
+        """:math:`F_w \\bar v`. [W]"""
+        return self.wheel_force * self.mean_speed
+
+    @property
+    def propshaft_power(self) -> np.ndarray:
+        """:math:`T_2^{nec} \\omega_2`. [W]"""
+        return self.propshaft_torque * self.propshaft_speed
+
+    @property
+    def duration(self) -> float:
+        """[s]"""
+        return float(self.time_step.sum())
+
+    @property
+    def distance(self) -> float:
+        """[m]"""
+        return float(np.sum(self.mean_speed * self.time_step))
+
+    @property
+    def positive_wheel_energy(self) -> float:
+        """Energy the wheels deliver to the road while driving. [J]"""
+        return float(np.sum(np.maximum(self.wheel_power, 0.0) * self.time_step))
+
+    @property
+    def negative_wheel_energy(self) -> float:
+        """Energy the road returns to the wheels while braking (a negative number). [J]"""
+        return float(np.sum(np.minimum(self.wheel_power, 0.0) * self.time_step))
+
+    @property
+    def positive_propshaft_energy(self) -> float:
+        """:math:`\\int T_2^{nec\\prime} \\omega_2 dt`, the denominator of the KERS boost. [J]"""
+        return float(np.sum(np.maximum(self.propshaft_power, 0.0) * self.time_step))
+
+    @property
+    def negative_propshaft_energy(self) -> float:
+        """Braking energy reaching the propshaft (a negative number). [J]"""
+        return float(np.sum(np.minimum(self.propshaft_power, 0.0) * self.time_step))
+
+    def to_dataframe(self):
+        """Per-interval table; columns carry their units."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            {
+                "time_s": self.time,
+                "time_step_s": self.time_step,
+                "mean_speed_mps": self.mean_speed,
+                "acceleration_mps2": self.acceleration,
+                "wheel_force_n": self.wheel_force,
+                "wheel_power_w": self.wheel_power,
+                "propshaft_speed_rad_s": self.propshaft_speed,
+                "propshaft_torque_n_m": self.propshaft_torque,
+            }
+        )
+
+
+def compute_road_load(vehicle: Vehicle, cycle: DriveCycle) -> RoadLoad:
+    """Backward model of MODEL.md section 4.2 over every interval of a cycle (vectorised).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    cycle : DriveCycle
+
+    Returns
+    -------
+    RoadLoad
+    """
+    time_step, mean_speed, acceleration = kernels.interval_kinematics(cycle.time, cycle.speed)
+    grade = 0.5 * (cycle.grade[1:] + cycle.grade[:-1])
+    wheel_force = vehicle.tractive_force(mean_speed, acceleration, grade)
+    return RoadLoad(
+        cycle_name=cycle.name,
+        time=cycle.time[:-1].copy(),
+        time_step=time_step,
+        mean_speed=mean_speed,
+        acceleration=acceleration,
+        wheel_force=wheel_force,
+        propshaft_speed=vehicle.propshaft_speed(mean_speed),
+        propshaft_torque=vehicle.propshaft_demand_torque(wheel_force),
+    )

@@ -1,0 +1,221 @@
+"""Typed results of a KERS simulation: indices, energies by destination, audit, time history."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from toroidal.kers.stepper import MODE_NAMES
+
+__all__ = ["KersEnergies", "EnergyAudit", "KersHistory", "KersResult"]
+
+
+@dataclass(frozen=True)
+class KersEnergies:
+    """Energies over one period of the periodic steady state, all at the propshaft (section 2). [J]
+
+    Attributes
+    ----------
+    traction_demand : float
+        :math:`\\int T_2^{nec\\prime}\\omega_2 dt`, energy needed to drive the vehicle.
+    braking_demand : float
+        :math:`-\\int \\min(T_2^{nec}, 0)\\omega_2 dt`, braking energy reaching the propshaft.
+    kers_delivered : float
+        :math:`\\int T_2^{\\prime}\\omega_2 dt`, given by the KERS to the propshaft.
+    kers_recovered : float
+        :math:`-\\int T_2^{\\prime\\prime}\\omega_2 dt`, taken by the KERS from the propshaft.
+    variator_loss, final_multiplier_loss, clutch_slip_loss, flywheel_loss : float
+        Losses of the KERS chain (flywheel loss = spin-down).
+    friction_brakes : float
+        Braking energy not recovered (``braking_demand - kers_recovered``), propshaft-equivalent.
+    engine_supplied : float
+        Traction energy not delivered by the KERS (``traction_demand - kers_delivered``).
+    flywheel_energy_change : float
+        Flywheel energy at the end minus at the start of the period.
+    """
+
+    traction_demand: float
+    braking_demand: float
+    kers_delivered: float
+    kers_recovered: float
+    variator_loss: float
+    final_multiplier_loss: float
+    clutch_slip_loss: float
+    flywheel_loss: float
+    friction_brakes: float
+    engine_supplied: float
+    flywheel_energy_change: float
+
+    @property
+    def kers_losses(self) -> float:
+        """Sum of the KERS chain losses. [J]"""
+        return self.variator_loss + self.final_multiplier_loss + self.clutch_slip_loss + self.flywheel_loss
+
+    def as_dict(self) -> dict[str, float]:
+        """Plain ``{name: joules}`` (snake_case keys)."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class EnergyAudit:
+    """Flywheel energy balance of the reported period.
+
+    ``residual = flywheel_energy_change - (kers_recovered - kers_delivered - kers_losses)`` [J];
+    ``relative_error = |residual| / (kers_recovered + kers_delivered)`` (0 when the KERS
+    never worked) [-].
+    """
+
+    flywheel_energy_change: float
+    kers_recovered: float
+    kers_delivered: float
+    kers_losses: float
+    residual: float
+    relative_error: float
+
+    @classmethod
+    def of(cls, energies: KersEnergies) -> EnergyAudit:
+        residual = energies.flywheel_energy_change - (
+            energies.kers_recovered - energies.kers_delivered - energies.kers_losses
+        )
+        scale = energies.kers_recovered + energies.kers_delivered
+        return cls(
+            flywheel_energy_change=energies.flywheel_energy_change,
+            kers_recovered=energies.kers_recovered,
+            kers_delivered=energies.kers_delivered,
+            kers_losses=energies.kers_losses,
+            residual=residual,
+            relative_error=abs(residual) / scale if scale > 0 else abs(residual),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class KersHistory:
+    """Time history of the reported period, one entry per cycle interval (SI units).
+
+    Attributes
+    ----------
+    time : ndarray
+        Start of the interval. [s]
+    speed : ndarray
+        Mean vehicle speed of the interval. [m/s]
+    propshaft_speed : ndarray
+        :math:`\\omega_2`. [rad/s]
+    demand_torque : ndarray
+        :math:`T_2^{nec}`. [N m]
+    kers_torque : ndarray
+        :math:`T_2`, > 0 boost, < 0 recovery. [N m]
+    flywheel_speed : ndarray
+        :math:`\\omega_f` at the start of the interval. [rad/s]
+    variator_ratio : ndarray
+        :math:`s_r` used (NaN when idle). [-]
+    mode : ndarray of int
+        0 idle, 1 recover, 2 boost (names in :data:`~toroidal.kers.stepper.MODE_NAMES`).
+    """
+
+    time: np.ndarray
+    speed: np.ndarray
+    propshaft_speed: np.ndarray
+    demand_torque: np.ndarray
+    kers_torque: np.ndarray
+    flywheel_speed: np.ndarray
+    variator_ratio: np.ndarray
+    mode: np.ndarray
+
+    @property
+    def mode_name(self) -> np.ndarray:
+        """Mode as strings (``"idle"``, ``"recover"``, ``"boost"``)."""
+        return np.asarray(MODE_NAMES, dtype=object)[self.mode]
+
+    def to_dataframe(self):
+        """A :class:`pandas.DataFrame`; the column names carry the units."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            {
+                "time_s": self.time,
+                "speed_mps": self.speed,
+                "propshaft_speed_rad_s": self.propshaft_speed,
+                "demand_torque_n_m": self.demand_torque,
+                "kers_torque_n_m": self.kers_torque,
+                "flywheel_speed_rad_s": self.flywheel_speed,
+                "variator_ratio": self.variator_ratio,
+                "mode": pd.Categorical(self.mode_name, categories=list(MODE_NAMES)),
+            }
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class KersResult:
+    """Result of :func:`~toroidal.kers.simulate.simulate_kers`.
+
+    Attributes
+    ----------
+    variator, cycle, vehicle, strategy : str
+        What was simulated.
+    final_multiplier_ratio : float
+        :math:`\\tau_{FM}` used. [-]
+    kers_boost : float
+        Eq. (17) of the article: ``kers_delivered / traction_demand``. [-]
+    round_trip_efficiency : float
+        Eq. (18): ``kers_delivered / kers_recovered`` (NaN if nothing was recovered). [-]
+    energies : KersEnergies
+    audit : EnergyAudit
+    history : KersHistory
+    initial_flywheel_speed, final_flywheel_speed : float
+        Flywheel speed at the start and the end of the reported period. [rad/s]
+    periods : int
+        Cycle repetitions run to reach the periodic steady state.
+    converged : bool
+        Whether ``|final - initial flywheel speed|`` fell below the tolerance.
+    backend : str
+        Step kernel used (``"numba"`` or ``"python"``).
+    """
+
+    variator: str
+    cycle: str
+    vehicle: str
+    strategy: str
+    final_multiplier_ratio: float
+    kers_boost: float
+    round_trip_efficiency: float
+    energies: KersEnergies
+    audit: EnergyAudit
+    history: KersHistory
+    initial_flywheel_speed: float
+    final_flywheel_speed: float
+    periods: int
+    converged: bool
+    backend: str
+
+    @property
+    def energy_audit_relative_error(self) -> float:
+        """:attr:`EnergyAudit.relative_error`. [-]"""
+        return self.audit.relative_error
+
+    def to_dataframe(self):
+        """The time history as a :class:`pandas.DataFrame` (see :meth:`KersHistory.to_dataframe`)."""
+        return self.history.to_dataframe()
+
+    def summary(self) -> dict:
+        """JSON-ready summary (NaN becomes ``None``)."""
+
+        def clean(x):
+            return None if isinstance(x, float) and not math.isfinite(x) else x
+
+        return {
+            "variator": self.variator,
+            "cycle": self.cycle,
+            "vehicle": self.vehicle,
+            "strategy": self.strategy,
+            "kers_boost": clean(self.kers_boost),
+            "round_trip_efficiency": clean(self.round_trip_efficiency),
+            "final_multiplier_ratio": self.final_multiplier_ratio,
+            "energy_audit_relative_error": self.energy_audit_relative_error,
+            "energies_j": {k: clean(v) for k, v in self.energies.as_dict().items()},
+            "periods": self.periods,
+            "converged": self.converged,
+            "initial_flywheel_speed_rad_s": self.initial_flywheel_speed,
+            "final_flywheel_speed_rad_s": self.final_flywheel_speed,
+        }

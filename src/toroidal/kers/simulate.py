@@ -1,0 +1,254 @@
+"""KERS simulation over a drive cycle, in its periodic steady state (MODEL.md 4.3-4.5).
+
+The vehicle demand comes from the vectorised backward model (:func:`compute_road_load`);
+the flywheel is then stepped sequentially by a kernel of :mod:`toroidal.kers.stepper`. The
+cycle is repeated, each period starting from the flywheel state at the end of the previous
+one (the first from the minimum speed), until the start and end speeds of a period differ by
+less than ``speed_tolerance`` (MODEL.md 4.5 item 4); the indices of that last period are
+reported.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+from toroidal.cycles.cycle import DriveCycle
+from toroidal.driveline.kers_unit import KersUnit
+from toroidal.driveline.vehicle import Vehicle, compute_road_load
+from toroidal.errors import InputError, check_choice, check_positive
+from toroidal.kers import stepper
+from toroidal.kers.results import EnergyAudit, KersEnergies, KersHistory, KersResult
+from toroidal.kers.strategy import GreedyChargeSustaining, StepLimits
+
+__all__ = ["KersProblem", "simulate_kers", "SPEED_TOLERANCE", "MAX_PERIODS", "PeriodicConvergenceWarning"]
+
+#: Periodic steady state reached when a period's end and start flywheel speeds differ by less (MODEL.md 4.5). [rad/s]
+SPEED_TOLERANCE = 1e-3
+#: Most cycle repetitions tried before giving up with a warning.
+MAX_PERIODS = 50
+
+
+class PeriodicConvergenceWarning(UserWarning):
+    """The flywheel state did not become periodic within the allowed repetitions."""
+
+
+def _uniform_inverse_step(nodes: np.ndarray) -> float:
+    steps = np.diff(nodes)
+    if np.allclose(steps, steps[0], rtol=1e-9, atol=0.0):
+        return float(1.0 / steps[0])
+    return 0.0
+
+
+class KersProblem:
+    """A vehicle with a KERS on a cycle, prepared for repeated simulation.
+
+    The road load and the kernel inputs are computed once, so that evaluating many final
+    multiplier ratios (:func:`~toroidal.kers.final_multiplier.optimise_final_multiplier`)
+    costs only the time stepping.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    kers : KersUnit
+    cycle : DriveCycle
+    strategy : ControlStrategy, optional
+        :class:`GreedyChargeSustaining` by default.
+    backend : {"numba", "python", "reference"}, optional
+        ``"numba"`` (compiled greedy kernel; the default when numba is installed),
+        ``"python"`` (the same kernel in CPython) or ``"reference"`` (the generic loop that asks
+        the strategy every step). Strategies without ``kernel_parameters()`` always run on
+        the reference loop.
+    """
+
+    def __init__(self, vehicle: Vehicle, kers: KersUnit, cycle: DriveCycle, *, strategy=None, backend: str | None = None):
+        if not isinstance(vehicle, Vehicle):
+            raise InputError("vehicle", vehicle, "a Vehicle")
+        if not isinstance(kers, KersUnit):
+            raise InputError("kers", kers, "a KersUnit")
+        if not isinstance(cycle, DriveCycle):
+            raise InputError("cycle", cycle, "a DriveCycle")
+        self.vehicle = vehicle
+        self.kers = kers
+        self.cycle = cycle
+        self.strategy = GreedyChargeSustaining() if strategy is None else strategy
+        if not callable(getattr(self.strategy, "command", None)):
+            raise InputError("strategy", self.strategy, "an object with a command() method (ControlStrategy)")
+        backend = stepper.default_backend() if backend is None else backend
+        check_choice("backend", backend, stepper.BACKENDS + ("reference",))
+        if backend == "numba" and not stepper.numba_available():
+            raise InputError("backend", backend, "'python' or 'reference' (numba is not installed)")
+        if not callable(getattr(self.strategy, "kernel_parameters", None)):
+            backend = "reference"
+        self.backend = backend
+
+        self.road_load = compute_road_load(vehicle, cycle)
+        rl = self.road_load
+        positive = np.maximum(rl.propshaft_power, 0.0) * rl.time_step
+        negative = np.minimum(rl.propshaft_power, 0.0) * rl.time_step
+        self.traction_demand = float(positive.sum())
+        self.braking_demand = float(-negative.sum())
+
+        flywheel, variator = kers.flywheel, kers.variator
+        s_min, s_max = variator.ratio_range
+        as_input = (lambda a: np.ascontiguousarray(a, dtype=np.float64)) if backend == "numba" else (lambda a: np.asarray(a, dtype=float).tolist())
+        self._steps = (as_input(rl.time_step), as_input(rl.propshaft_speed), as_input(rl.propshaft_torque))
+        self._curve = (as_input(variator.ratio), as_input(variator.forward), as_input(variator.reverse),
+                       _uniform_inverse_step(variator.ratio))
+        self._flywheel = (2.0 / flywheel.inertia, flywheel.min_speed, flywheel.max_speed,
+                          flywheel.min_energy, flywheel.max_energy, flywheel.spin_loss_rate)
+        self._ratio_range = (float(s_min), float(s_max))
+        self._n = len(rl.time_step)
+
+    # -- one period ---------------------------------------------------------------------
+    def _period(self, energy: float, tfm: float, outs):
+        dt, w2, demand = self._steps
+        nodes, fwd, rev, inv_step = self._curve
+        two_over_j, w_min, w_max, e_min, e_max, loss_rate = self._flywheel
+        s_min, s_max = self._ratio_range
+        eta_fm = float(self.kers.final_multiplier.efficiency)
+        capacity = float(self.kers.torque_capacity)
+        if self.backend == "reference":
+            limits = StepLimits(w_min, w_max, s_min, s_max, tfm)
+            return stepper.strategy_period(
+                self.strategy, limits, dt, w2, demand, energy, two_over_j, e_min, e_max, loss_rate,
+                tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity, *outs,
+            )
+        recovery_fraction, boost_fraction = self.strategy.kernel_parameters()
+        greedy = stepper.get_kernels(self.backend)[1]
+        return greedy(
+            dt, w2, demand, energy, two_over_j, w_min, w_max, e_min, e_max, loss_rate, tfm, eta_fm,
+            s_min, s_max, nodes, fwd, rev, inv_step, capacity, float(recovery_fraction), float(boost_fraction), *outs,
+        )
+
+    def _outputs(self):
+        n = self._n
+        if self.backend == "numba":
+            return (np.empty(n), np.empty(n), np.empty(n, dtype=np.int64), np.empty(n))
+        return ([0.0] * n, [0.0] * n, [0] * n, [0.0] * n)
+
+    def _steady_state(self, tfm: float, speed_tolerance: float, max_periods: int):
+        check_positive("final_multiplier_ratio", tfm)
+        two_over_j = self._flywheel[0]
+        outs = self._outputs()
+        start = self.kers.flywheel.min_energy
+        for period in range(1, max_periods + 1):
+            raw = self._period(start, float(tfm), outs)
+            end = raw[0]
+            if abs(math.sqrt(two_over_j * end) - math.sqrt(two_over_j * start)) < speed_tolerance:
+                return start, raw, outs, period, True
+            if period < max_periods:
+                start = end
+        return start, raw, outs, max_periods, False
+
+    # -- public -------------------------------------------------------------------------
+    def kers_boost(self, final_multiplier_ratio: float, *, speed_tolerance: float = SPEED_TOLERANCE,
+                   max_periods: int = MAX_PERIODS) -> float:
+        """Only the KERS boost (eq. 17) for a final multiplier ratio; no result object. [-]"""
+        _, raw, _, _, _ = self._steady_state(final_multiplier_ratio, speed_tolerance, max_periods)
+        return raw[2] / self.traction_demand if self.traction_demand > 0 else 0.0
+
+    def run(self, final_multiplier_ratio: float | None = None, *, speed_tolerance: float = SPEED_TOLERANCE,
+            max_periods: int = MAX_PERIODS) -> KersResult:
+        """Simulate to the periodic steady state.
+
+        Parameters
+        ----------
+        final_multiplier_ratio : float, optional
+            :math:`\\tau_{FM}`; that of ``kers.final_multiplier`` by default. [-]
+        speed_tolerance : float, optional
+            Periodicity tolerance on the flywheel speed. [rad/s]
+        max_periods : int, optional
+            Most cycle repetitions; a :class:`PeriodicConvergenceWarning` is issued beyond.
+
+        Returns
+        -------
+        KersResult
+        """
+        tfm = float(self.kers.final_multiplier.ratio if final_multiplier_ratio is None else final_multiplier_ratio)
+        check_positive("speed_tolerance", speed_tolerance)
+        if int(max_periods) < 1:
+            raise InputError("max_periods", max_periods, "an integer >= 1")
+        start, raw, outs, periods, converged = self._steady_state(tfm, speed_tolerance, int(max_periods))
+        if not converged:
+            warnings.warn(
+                f"flywheel state not periodic after {periods} repetitions of {self.cycle.name!r}; "
+                "the indices are those of the last one",
+                PeriodicConvergenceWarning,
+                stacklevel=2,
+            )
+        end, recovered, delivered, var_loss, fm_loss, slip, fw_loss = (float(x) for x in raw)
+        energies = KersEnergies(
+            traction_demand=self.traction_demand,
+            braking_demand=self.braking_demand,
+            kers_delivered=delivered,
+            kers_recovered=recovered,
+            variator_loss=var_loss,
+            final_multiplier_loss=fm_loss,
+            clutch_slip_loss=slip,
+            flywheel_loss=fw_loss,
+            friction_brakes=self.braking_demand - recovered,
+            engine_supplied=self.traction_demand - delivered,
+            flywheel_energy_change=end - start,
+        )
+        torque, ratio, mode, energy = (np.asarray(o) for o in outs)
+        rl = self.road_load
+        flywheel = self.kers.flywheel
+        history = KersHistory(
+            time=rl.time,
+            speed=rl.mean_speed,
+            propshaft_speed=rl.propshaft_speed,
+            demand_torque=rl.propshaft_torque,
+            kers_torque=torque.astype(float),
+            flywheel_speed=flywheel.speed(energy.astype(float)),
+            variator_ratio=ratio.astype(float),
+            mode=mode.astype(np.int8),
+        )
+        return KersResult(
+            variator=self.kers.variator.name,
+            cycle=self.cycle.name,
+            vehicle=self.vehicle.name,
+            strategy=repr(self.strategy),
+            final_multiplier_ratio=tfm,
+            kers_boost=delivered / self.traction_demand if self.traction_demand > 0 else 0.0,
+            round_trip_efficiency=delivered / recovered if recovered > 0 else math.nan,
+            energies=energies,
+            audit=EnergyAudit.of(energies),
+            history=history,
+            initial_flywheel_speed=float(flywheel.speed(start)),
+            final_flywheel_speed=float(flywheel.speed(end)),
+            periods=periods,
+            converged=converged,
+            backend=self.backend,
+        )
+
+
+def simulate_kers(vehicle: Vehicle, kers: KersUnit, cycle: DriveCycle, *, strategy=None,
+                  final_multiplier_ratio: float | None = None, speed_tolerance: float = SPEED_TOLERANCE,
+                  max_periods: int = MAX_PERIODS, backend: str | None = None) -> KersResult:
+    """Simulate a vehicle with a KERS on a cycle, in the periodic steady state.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    kers : KersUnit
+    cycle : DriveCycle
+    strategy : ControlStrategy, optional
+        :class:`GreedyChargeSustaining` by default.
+    final_multiplier_ratio : float, optional
+        :math:`\\tau_{FM}`; that of ``kers.final_multiplier`` by default (use
+        :func:`~toroidal.kers.final_multiplier.optimise_final_multiplier` for the best). [-]
+    speed_tolerance : float, optional
+        Periodicity tolerance. [rad/s]
+    max_periods : int, optional
+    backend : {"numba", "python", "reference"}, optional
+        See :class:`KersProblem`.
+
+    Returns
+    -------
+    KersResult
+    """
+    problem = KersProblem(vehicle, kers, cycle, strategy=strategy, backend=backend)
+    return problem.run(final_multiplier_ratio, speed_tolerance=speed_tolerance, max_periods=max_periods)

@@ -1,0 +1,232 @@
+"""Time-stepping kernels of the KERS simulation (one period of a cycle).
+
+Explicit in the flywheel state: each step reads the flywheel energy at its start, decides the
+exchange, and updates the energy with *the same* numbers it books as recovered, delivered and
+lost, so the energy audit closes to rounding (MODEL.md 4.4 power chain):
+
+* recovery, torque :math:`T` (magnitude), clutch side speed :math:`\\omega_A \\le \\omega_2`:
+  propshaft gives :math:`T\\omega_2\\Delta t`; the clutch slips away :math:`T(\\omega_2-\\omega_A)\\Delta t`;
+  the variator passes :math:`\\nu_f(s_r)` of :math:`T\\omega_A\\Delta t`; the final multiplier
+  :math:`\\eta_{FM}` of that; the rest enters the flywheel;
+* boost, :math:`\\omega_A \\ge \\omega_2`: the propshaft receives :math:`T\\omega_2\\Delta t`; the
+  flywheel gives :math:`T\\omega_A\\Delta t / (\\nu_r(s_r)\\eta_{FM})`;
+* spin-down loss :math:`P_0 (\\omega_f/\\omega_{max})^2 = (P_0/E_{max}) E_f` over the step.
+
+Two implementations of one source: the plain-Python functions below (the readable reference,
+run on Python floats and lists) and, when :mod:`numba` is installed, the same functions
+compiled with ``numba.njit``. A full simulation needs 2-3 periods of 1874 steps, and the
+optimisation of the final multiplier some 50 simulations per variator and cycle: CPython
+needs a few microseconds a step, which is why the compiled path exists (see
+``benchmarks/bench_kers.py``).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+__all__ = ["IDLE", "RECOVER", "BOOST", "BACKENDS", "default_backend", "get_kernels", "MODE_NAMES"]
+
+#: Step modes recorded in the history.
+IDLE, RECOVER, BOOST = 0, 1, 2
+MODE_NAMES = ("idle", "recover", "boost")
+#: Relative speed difference under which the clutch counts as locked (no slip). [-]
+LOCK_RTOL = 1e-12
+#: Flywheel head-room (fraction of E_max) below which no exchange is attempted. [-]
+ENERGY_RTOL = 1e-12
+
+BACKENDS = ("python", "numba")
+
+
+def _interp(x, nodes, values, inv_step):
+    """Piecewise-linear interpolation, clamped; O(1) on uniform nodes (``inv_step > 0``)."""
+    n = len(nodes)
+    if x <= nodes[0]:
+        return values[0]
+    if x >= nodes[n - 1]:
+        return values[n - 1]
+    if inv_step > 0.0:
+        i = int((x - nodes[0]) * inv_step)
+        if i > n - 2:
+            i = n - 2
+        if x < nodes[i]:  # guard against rounding of the uniform index
+            i -= 1
+        elif x >= nodes[i + 1]:
+            i += 1
+    else:
+        lo, hi = 0, n - 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if nodes[mid] <= x:
+                lo = mid
+            else:
+                hi = mid
+        i = lo
+    w = (x - nodes[i]) / (nodes[i + 1] - nodes[i])
+    return values[i] + w * (values[i + 1] - values[i])
+
+
+def _make(jit):
+    """Build the step kernels with ``jit`` (identity for the Python reference)."""
+    interp = jit(_interp)
+
+    def exchange(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_max, loss_rate,
+                 tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity):
+        """One step of physics for a requested torque and ratio.
+
+        Returns (torque, ratio, mode, new_energy, recovered, delivered, variator_loss,
+        multiplier_loss, slip_loss, flywheel_loss), energies in J.
+        """
+        loss = loss_rate * energy * dt
+        if loss > energy:
+            loss = energy
+        if w2 > 0.0 and torque_req != 0.0 and ratio_req == ratio_req:
+            wf = math.sqrt(two_over_j * energy)
+            s = min(max(ratio_req, s_min), s_max)
+            wa = wf / (tfm * s)
+            if abs(wa - w2) <= LOCK_RTOL * w2:
+                wa = w2
+            if torque_req < 0.0 and demand < 0.0 and wa <= w2:
+                tm = min(-torque_req, -demand, capacity)
+                nu = interp(s, nodes, fwd, inv_step)
+                per_torque = wa * nu * eta_fm * dt
+                head = e_max - energy + loss
+                if tm > 0.0 and head > ENERGY_RTOL * e_max:
+                    if tm * per_torque > head:
+                        tm = head / per_torque
+                    e_prop = tm * w2 * dt
+                    e_a = tm * wa * dt
+                    e_b = e_a * nu
+                    e_f = e_b * eta_fm
+                    return (-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f, e_prop - e_a, loss)
+            elif torque_req > 0.0 and demand > 0.0 and wa >= w2:
+                tm = min(torque_req, demand, capacity)
+                nu = interp(s, nodes, rev, inv_step)
+                per_torque = wa * dt / (nu * eta_fm)
+                avail = energy - loss - e_min
+                if tm > 0.0 and avail > ENERGY_RTOL * e_max:
+                    if tm * per_torque > avail:
+                        tm = avail / per_torque
+                    e_prop = tm * w2 * dt
+                    e_a = tm * wa * dt
+                    e_b = e_a / nu
+                    e_f = e_b / eta_fm
+                    return (tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b, e_a - e_prop, loss)
+        return (0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss)
+
+    exchange = jit(exchange)
+
+    def greedy_period(time_step, propshaft_speed, demand_torque, energy, two_over_j, w_min, w_max,
+                      e_min, e_max, loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step,
+                      capacity, recovery_fraction, boost_fraction, out_torque, out_ratio, out_mode, out_energy):
+        """One period under :class:`GreedyChargeSustaining`; fills the ``out_*`` sequences.
+
+        Returns (final_energy, recovered, delivered, variator_loss, multiplier_loss,
+        slip_loss, flywheel_loss).
+        """
+        recovered = delivered = var_loss = fm_loss = slip = fw_loss = 0.0
+        for k in range(len(time_step)):
+            out_energy[k] = energy
+            demand = demand_torque[k]
+            w2 = propshaft_speed[k]
+            dt = time_step[k]
+            torque_req = 0.0
+            ratio_req = math.nan
+            if demand != 0.0 and w2 > 0.0:
+                wf = math.sqrt(two_over_j * energy)
+                required = wf / (tfm * w2)
+                if demand < 0.0:
+                    if wf < w_max and required <= s_max:
+                        torque_req = demand * recovery_fraction
+                        ratio_req = max(required, s_min)
+                elif wf > w_min and required >= s_min:
+                    torque_req = demand * boost_fraction
+                    ratio_req = min(required, s_max)
+            if torque_req == 0.0:
+                loss = loss_rate * energy * dt
+                if loss > energy:
+                    loss = energy
+                energy -= loss
+                fw_loss += loss
+                out_torque[k] = 0.0
+                out_ratio[k] = math.nan
+                out_mode[k] = IDLE
+                continue
+            r = exchange(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_max, loss_rate,
+                         tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity)
+            out_torque[k] = r[0]
+            out_ratio[k] = r[1]
+            out_mode[k] = r[2]
+            energy = r[3]
+            recovered += r[4]
+            delivered += r[5]
+            var_loss += r[6]
+            fm_loss += r[7]
+            slip += r[8]
+            fw_loss += r[9]
+        return energy, recovered, delivered, var_loss, fm_loss, slip, fw_loss
+
+    return exchange, jit(greedy_period)
+
+
+def _identity(function):
+    return function
+
+
+@functools.lru_cache(maxsize=None)
+def get_kernels(backend: str):
+    """``(exchange, greedy_period)`` for a backend, ``"python"`` or ``"numba"``."""
+    if backend == "numba":
+        import numba
+
+        return _make(numba.njit(cache=True, nogil=True))
+    return _make(_identity)
+
+
+@functools.lru_cache(maxsize=None)
+def numba_available() -> bool:
+    """Whether :mod:`numba` can be imported."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def default_backend() -> str:
+    """``"numba"`` when installed, else ``"python"``."""
+    return "numba" if numba_available() else "python"
+
+
+def strategy_period(strategy, limits, time_step, propshaft_speed, demand_torque, energy, two_over_j,
+                    e_min, e_max, loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step,
+                    capacity, out_torque, out_ratio, out_mode, out_energy):
+    """One period under any :class:`~toroidal.kers.strategy.ControlStrategy` (pure Python).
+
+    Same physics and return value as the greedy kernel; the strategy is asked once per
+    moving, non-zero-demand step.
+    """
+    exchange = get_kernels("python")[0]
+    recovered = delivered = var_loss = fm_loss = slip = fw_loss = 0.0
+    for k in range(len(time_step)):
+        out_energy[k] = energy
+        demand = demand_torque[k]
+        w2 = propshaft_speed[k]
+        if demand != 0.0 and w2 > 0.0:
+            command = strategy.command(demand, w2, math.sqrt(two_over_j * energy), limits)
+            torque_req, ratio_req = float(command[0]), float(command[1])
+        else:
+            torque_req, ratio_req = 0.0, math.nan
+        r = exchange(torque_req, ratio_req, demand, w2, time_step[k], energy, two_over_j, e_min, e_max,
+                     loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity)
+        out_torque[k] = r[0]
+        out_ratio[k] = r[1]
+        out_mode[k] = r[2]
+        energy = r[3]
+        recovered += r[4]
+        delivered += r[5]
+        var_loss += r[6]
+        fm_loss += r[7]
+        slip += r[8]
+        fw_loss += r[9]
+    return energy, recovered, delivered, var_loss, fm_loss, slip, fw_loss
