@@ -18,6 +18,7 @@ from toroidal.errors import InputError
 #: Modules that contribute subcommands, in the order they appear in ``--help``.
 COMMAND_MODULES = (
     "toroidal.cli.variator_commands",
+    "toroidal.cli.kers_commands",
 )
 
 

@@ -1,0 +1,147 @@
+"""KERS subcommands: ``kers``, ``road-load``, ``cycles`` (thin: parse, call the library, print).
+
+With ``--json`` each prints exactly one JSON object on stdout; otherwise a readable table.
+"""
+
+from __future__ import annotations
+
+import json
+
+from toroidal.cycles import CYCLE_NAMES, CYCLES, get_cycle, load_cycle
+from toroidal.driveline.cvt import variator_efficiency
+from toroidal.driveline.vehicle import compute_road_load
+from toroidal.driveline.vehicle_file import default_setup, load_driveline_toml
+from toroidal.errors import check_positive
+from toroidal.kers.final_multiplier import optimise_final_multiplier
+from toroidal.kers.simulate import KersProblem
+
+__all__ = ["register"]
+
+_KPH_PER_MPS = 3.6
+
+
+def _setup(args):
+    return load_driveline_toml(args.vehicle) if args.vehicle else default_setup()
+
+
+def _print_json(obj) -> None:
+    print(json.dumps(obj, indent=2, allow_nan=False))
+
+
+def _table(rows, headers) -> str:
+    cells = [headers] + [[str(c) for c in row] for row in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
+    lines = ["  ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths))) for r in cells]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+# -- kers --------------------------------------------------------------------------------
+def _run_kers(args) -> int:
+    setup = _setup(args)
+    cycle = load_cycle(args.cycle)
+    kers = setup.kers_unit(variator_efficiency(args.variator))
+    problem = KersProblem(setup.vehicle, kers, cycle)
+    if args.final_multiplier_ratio is not None:
+        ratio = float(check_positive("--final-multiplier-ratio", args.final_multiplier_ratio))
+        result, optimised = problem.run(ratio), False
+    elif setup.final_multiplier_ratio_fixed:
+        result, optimised = problem.run(), False
+    else:
+        result, optimised = optimise_final_multiplier(problem).result, True
+    summary = result.summary()
+    summary["final_multiplier_optimised"] = optimised
+    if args.json:
+        _print_json(summary)
+        return 0
+    e = result.energies
+    rt = "n/a" if summary["round_trip_efficiency"] is None else f"{100 * result.round_trip_efficiency:.2f} %"
+    print(f"KERS on {cycle.name!r}: variator {result.variator}, vehicle {result.vehicle}")
+    print(f"  KERS boost (eq. 17)             {100 * result.kers_boost:8.2f} %")
+    print(f"  round-trip efficiency (eq. 18)  {rt:>10}")
+    print(f"  final multiplier ratio          {result.final_multiplier_ratio:8.3f}  ({'optimised' if optimised else 'given'})")
+    print(f"  periods to steady state         {result.periods:8d}  ({'converged' if result.converged else 'NOT converged'})")
+    print(f"  energy audit relative error     {result.energy_audit_relative_error:10.2e}")
+    print()
+    print(_table([(name, f"{value / 1e3:.2f}") for name, value in e.as_dict().items()], ["energy (propshaft)", "kJ"]))
+    return 0
+
+
+# -- road-load ---------------------------------------------------------------------------
+def _run_road_load(args) -> int:
+    setup = _setup(args)
+    cycle = load_cycle(args.cycle)
+    rl = compute_road_load(setup.vehicle, cycle)
+    out = {
+        "cycle": cycle.name,
+        "vehicle": setup.vehicle.name,
+        "duration_s": rl.duration,
+        "distance_m": rl.distance,
+        "positive_wheel_energy_j": rl.positive_wheel_energy,
+        "negative_wheel_energy_j": rl.negative_wheel_energy,
+        "positive_propshaft_energy_j": rl.positive_propshaft_energy,
+        "negative_propshaft_energy_j": rl.negative_propshaft_energy,
+    }
+    if args.json:
+        _print_json(out)
+        return 0
+    print(f"Road load of {setup.vehicle.name!r} on {cycle.name!r}: {rl.duration:.0f} s, {rl.distance / 1e3:.3f} km")
+    rows = [
+        ("wheels", f"{rl.positive_wheel_energy / 1e6:.4f}", f"{rl.negative_wheel_energy / 1e6:.4f}"),
+        ("propshaft", f"{rl.positive_propshaft_energy / 1e6:.4f}", f"{rl.negative_propshaft_energy / 1e6:.4f}"),
+    ]
+    print(_table(rows, ["section", "positive MJ", "negative MJ"]))
+    return 0
+
+
+# -- cycles ------------------------------------------------------------------------------
+def _run_cycles(args) -> int:
+    entries = []
+    for name in CYCLE_NAMES:
+        s = get_cycle(name).statistics()
+        entries.append(
+            {
+                "name": name,
+                "title": CYCLES[name].title,
+                "duration_s": s.duration,
+                "distance_m": s.distance,
+                "mean_speed_mps": s.mean_speed,
+                "max_speed_mps": s.max_speed,
+                "mean_speed_kph": s.mean_speed * _KPH_PER_MPS,
+                "max_speed_kph": s.max_speed * _KPH_PER_MPS,
+            }
+        )
+    if args.json:
+        _print_json({"cycles": entries})
+        return 0
+    rows = [
+        (e["name"], f"{e['duration_s']:.0f}", f"{e['distance_m'] / 1e3:.3f}", f"{e['mean_speed_kph']:.2f}", f"{e['max_speed_kph']:.1f}")
+        for e in entries
+    ]
+    print(_table(rows, ["cycle", "duration s", "distance km", "mean km/h", "max km/h"]))
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``kers``, ``road-load`` and ``cycles`` subcommands."""
+    cycle_help = "a shipped cycle (see 'toroidal cycles') or a CSV file ending in .csv (time_s, speed_mps or speed_kph)"
+    vehicle_help = "vehicle TOML file (see examples/city_car.toml); the article's city car by default"
+
+    p = subparsers.add_parser("kers", help="simulate the flywheel KERS on a drive cycle (boost, round trip, energies)")
+    p.add_argument("--variator", required=True, help="variator preset: shtv, sftv or dftv")
+    p.add_argument("--cycle", required=True, help=cycle_help)
+    p.add_argument("--vehicle", help=vehicle_help)
+    p.add_argument("--final-multiplier-ratio", type=float, default=None,
+                   help="fixed final multiplier ratio tau_FM; optimised for the variator and cycle when omitted")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run_kers)
+
+    p = subparsers.add_parser("road-load", help="wheel and propshaft energies of a vehicle on a cycle")
+    p.add_argument("--cycle", required=True, help=cycle_help)
+    p.add_argument("--vehicle", help=vehicle_help)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run_road_load)
+
+    p = subparsers.add_parser("cycles", help="list the shipped drive cycles")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run_cycles)

@@ -1,0 +1,164 @@
+"""Vehicle and KERS hardware from a TOML file (boundary layer: units are in the key names).
+
+Layout (see ``examples/city_car.toml``)::
+
+    [vehicle]                      # required
+    name = "my car"                # optional
+    source = "where the numbers come from"   # optional
+    mass_kg = 1278.0
+    drag_area_m2 = 0.70
+    rolling_coefficient = 0.014
+    wheel_radius_m = 0.29
+    final_drive_ratio = 4.0
+    final_drive_efficiency = 0.97
+    air_density_kg_m3 = 1.20       # optional
+    gravity_m_s2 = 9.81            # optional
+
+    [flywheel]                     # optional table, each key optional (article defaults)
+    inertia_kg_m2 = 0.0562
+    min_speed_rpm = 12000
+    max_speed_rpm = 24000
+    spin_loss_at_max_speed_w = 0.0
+
+    [final_multiplier]             # optional
+    efficiency = 0.97
+    ratio = 21.0                   # optional: fixed tau_FM; omitted -> optimised
+
+    [clutch]                       # optional
+    torque_capacity_n_m = 500.0
+
+Unknown tables or keys, and missing required keys, raise :class:`~toroidal.errors.InputError`
+naming the key; values are converted to SI here and nowhere else.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from toroidal.driveline.clutch import Clutch
+from toroidal.driveline.cvt import VariatorEfficiency
+from toroidal.driveline.flywheel import RAD_S_PER_RPM, Flywheel
+from toroidal.driveline.gears import FinalMultiplier
+from toroidal.driveline.kers_unit import KersUnit
+from toroidal.driveline.vehicle import CITY_CAR, Vehicle
+from toroidal.errors import InputError
+
+__all__ = ["DrivelineSetup", "load_driveline_toml", "default_setup"]
+
+# key in the file -> (field of the component, factor to SI); None factor = string
+_VEHICLE_REQUIRED = {
+    "mass_kg": ("mass", 1.0),
+    "drag_area_m2": ("drag_area", 1.0),
+    "rolling_coefficient": ("rolling_coefficient", 1.0),
+    "wheel_radius_m": ("wheel_radius", 1.0),
+    "final_drive_ratio": ("final_drive_ratio", 1.0),
+    "final_drive_efficiency": ("final_drive_efficiency", 1.0),
+}
+_VEHICLE_OPTIONAL = {
+    "name": ("name", None),
+    "source": ("source", None),
+    "air_density_kg_m3": ("air_density", 1.0),
+    "gravity_m_s2": ("gravity", 1.0),
+}
+_FLYWHEEL = {
+    "inertia_kg_m2": ("inertia", 1.0),
+    "min_speed_rpm": ("min_speed", RAD_S_PER_RPM),
+    "max_speed_rpm": ("max_speed", RAD_S_PER_RPM),
+    "spin_loss_at_max_speed_w": ("spin_loss_at_max_speed", 1.0),
+    "source": ("source", None),
+}
+_FINAL_MULTIPLIER = {"efficiency": ("efficiency", 1.0), "ratio": ("ratio", 1.0), "source": ("source", None)}
+_CLUTCH = {"torque_capacity_n_m": ("torque_capacity", 1.0), "source": ("source", None)}
+_TABLES = ("vehicle", "flywheel", "final_multiplier", "clutch")
+
+
+@dataclass(frozen=True)
+class DrivelineSetup:
+    """A vehicle and the KERS hardware except the variator (chosen separately).
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+    flywheel : Flywheel
+    final_multiplier : FinalMultiplier
+    clutch : Clutch
+    final_multiplier_ratio_fixed : bool
+        Whether the file fixed :math:`\\tau_{FM}` (otherwise it is to be optimised).
+    """
+
+    vehicle: Vehicle = CITY_CAR
+    flywheel: Flywheel = field(default_factory=Flywheel)
+    final_multiplier: FinalMultiplier = field(default_factory=FinalMultiplier)
+    clutch: Clutch = field(default_factory=Clutch)
+    final_multiplier_ratio_fixed: bool = False
+
+    def kers_unit(self, variator: VariatorEfficiency) -> KersUnit:
+        """The KERS with this hardware and ``variator``."""
+        return KersUnit(variator=variator, flywheel=self.flywheel, final_multiplier=self.final_multiplier, clutch=self.clutch)
+
+
+def default_setup() -> DrivelineSetup:
+    """The article's city car (MODEL.md 4.7) and flywheel, :math:`\\tau_{FM}` to be optimised."""
+    return DrivelineSetup()
+
+
+def _convert(table: str, key: str, value, factor):
+    where = f"[{table}] {key}"
+    if factor is None:
+        if not isinstance(value, str):
+            raise InputError(where, value, "a string")
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(where, value, "a number")
+    if not math.isfinite(value):
+        raise InputError(where, value, "a finite number")
+    return float(value) * factor
+
+
+def _fields(table: str, data: dict, required: dict, optional: dict) -> dict:
+    if not isinstance(data, dict):
+        raise InputError(f"[{table}]", data, "a TOML table")
+    allowed = {**required, **optional}
+    for key in data:
+        if key not in allowed:
+            raise InputError(f"[{table}] {key}", data[key], "one of the keys " + ", ".join(allowed))
+    for key in required:
+        if key not in data:
+            raise InputError(f"[{table}] {key}", "missing", "a required key")
+    return {allowed[key][0]: _convert(table, key, value, allowed[key][1]) for key, value in data.items()}
+
+
+def load_driveline_toml(path: str | os.PathLike) -> DrivelineSetup:
+    """Read a vehicle (and optional KERS hardware) from a TOML file; layout in the module docstring.
+
+    Raises
+    ------
+    InputError
+        Unknown table or key, missing required key, wrong type, or a value the component
+        rejects (for example a negative mass or an efficiency outside (0, 1]).
+    FileNotFoundError, tomllib.TOMLDecodeError
+    """
+    path = Path(path)
+    with path.open("rb") as stream:
+        data = tomllib.load(stream)
+    for table in data:
+        if table not in _TABLES:
+            raise InputError(f"[{table}]", "table", "one of the tables " + ", ".join(f"[{t}]" for t in _TABLES))
+    if "vehicle" not in data:
+        raise InputError("[vehicle]", "missing", "a required table")
+    vehicle_fields = _fields("vehicle", data["vehicle"], _VEHICLE_REQUIRED, _VEHICLE_OPTIONAL)
+    vehicle_fields.setdefault("name", path.stem)
+    vehicle_fields.setdefault("source", str(path))
+    flywheel = Flywheel(**_fields("flywheel", data.get("flywheel", {}), {}, _FLYWHEEL))
+    multiplier_fields = _fields("final_multiplier", data.get("final_multiplier", {}), {}, _FINAL_MULTIPLIER)
+    return DrivelineSetup(
+        vehicle=Vehicle(**vehicle_fields),
+        flywheel=flywheel,
+        final_multiplier=FinalMultiplier(**multiplier_fields),
+        clutch=Clutch(**_fields("clutch", data.get("clutch", {}), {}, _CLUTCH)),
+        final_multiplier_ratio_fixed="ratio" in multiplier_fields,
+    )
