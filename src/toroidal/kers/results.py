@@ -63,8 +63,10 @@ class EnergyAudit:
     """Flywheel energy balance of the reported period.
 
     ``residual = flywheel_energy_change - (kers_recovered - kers_delivered - kers_losses)`` [J];
-    ``relative_error = |residual| / (kers_recovered + kers_delivered)`` (0 when the KERS
-    never worked) [-].
+    ``relative_error = |residual| / scale`` [-], where ``scale`` is the larger of the energy
+    throughput ``kers_recovered + kers_delivered`` and the stored flywheel energy (the state
+    is held in J, so its rounding is relative to the stored energy, which dominates when the
+    KERS hardly works).
     """
 
     flywheel_energy_change: float
@@ -75,11 +77,12 @@ class EnergyAudit:
     relative_error: float
 
     @classmethod
-    def of(cls, energies: KersEnergies) -> EnergyAudit:
+    def of(cls, energies: KersEnergies, stored_energy: float) -> EnergyAudit:
+        """The audit of ``energies``; ``stored_energy`` = largest flywheel energy of the period [J]."""
         residual = energies.flywheel_energy_change - (
             energies.kers_recovered - energies.kers_delivered - energies.kers_losses
         )
-        scale = energies.kers_recovered + energies.kers_delivered
+        scale = max(energies.kers_recovered + energies.kers_delivered, abs(stored_energy))
         return cls(
             flywheel_energy_change=energies.flywheel_energy_change,
             kers_recovered=energies.kers_recovered,

@@ -215,7 +215,7 @@ class KersProblem:
             kers_boost=delivered / self.traction_demand if self.traction_demand > 0 else 0.0,
             round_trip_efficiency=delivered / recovered if recovered > 0 else math.nan,
             energies=energies,
-            audit=EnergyAudit.of(energies),
+            audit=EnergyAudit.of(energies, float(max(np.max(energy), end))),
             history=history,
             initial_flywheel_speed=float(flywheel.speed(start)),
             final_flywheel_speed=float(flywheel.speed(end)),
