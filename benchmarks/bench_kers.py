@@ -32,11 +32,15 @@ def _median_time(function, repeat: int) -> float:
 def main() -> None:
     t0 = time.perf_counter()
     ftp75, mixed = get_cycle("ftp75"), get_cycle("ftp_mixed")
-    print(f"load 2 shipped cycles (first use):            {1e3 * (time.perf_counter() - t0):9.2f} ms")
+    print(
+        f"load 2 shipped cycles (first use):            {1e3 * (time.perf_counter() - t0):9.2f} ms"
+    )
 
     t0 = time.perf_counter()
     curves = {name: variator_efficiency(name) for name in ("dftv", "shtv", "sftv")}
-    print(f"optimal-efficiency curves, 3 variators x 2:   {time.perf_counter() - t0:9.2f} s   (once per process, cached)")
+    print(
+        f"optimal-efficiency curves, 3 variators x 2:   {time.perf_counter() - t0:9.2f} s   (once per process, cached)"
+    )
 
     kers = KersUnit(curves["dftv"])
     backends = ["python"] + (["numba"] if numba_available() else [])
@@ -48,22 +52,38 @@ def main() -> None:
         cold[backend] = time.perf_counter() - t0
         result = problem.run(21.0)
         repeat = 20 if backend == "python" else 500
-        run = _median_time(lambda: problem.run(21.0), repeat)
-        boost_only = _median_time(lambda: problem.kers_boost(21.0), repeat)
-        one_period = _median_time(lambda: problem._period(kers.flywheel.min_energy, 21.0, problem._outputs()), repeat)
-        setup = _median_time(lambda: KersProblem(CITY_CAR, kers, ftp75, backend=backend), repeat)
-        print(f"[{backend:6s}] FTP-75 simulation, tau_FM = 21 ({result.periods} periods, full result): {1e3 * run:8.3f} ms")
-        print(f"[{backend:6s}]   boost only (no result object):                     {1e3 * boost_only:8.3f} ms")
-        print(f"[{backend:6s}]   one period of 1874 steps:                           {1e3 * one_period:8.3f} ms"
-              f"  ({1e9 * one_period / 1874:.0f} ns/step)")
-        print(f"[{backend:6s}]   set-up (vectorised road load, kernel inputs):       {1e3 * setup:8.3f} ms")
-        print(f"[{backend:6s}]   first call in this process:                         {1e3 * cold[backend]:8.3f} ms")
+        run = _median_time(lambda p=problem: p.run(21.0), repeat)
+        boost_only = _median_time(lambda p=problem: p.kers_boost(21.0), repeat)
+        one_period = _median_time(
+            lambda p=problem: p._period(kers.flywheel.min_energy, 21.0, p._outputs()), repeat
+        )
+        setup = _median_time(
+            lambda b=backend: KersProblem(CITY_CAR, kers, ftp75, backend=b), repeat
+        )
+        print(
+            f"[{backend:6s}] FTP-75 simulation, tau_FM = 21 ({result.periods} periods, full result): {1e3 * run:8.3f} ms"
+        )
+        print(
+            f"[{backend:6s}]   boost only (no result object):                     {1e3 * boost_only:8.3f} ms"
+        )
+        print(
+            f"[{backend:6s}]   one period of 1874 steps:                           {1e3 * one_period:8.3f} ms"
+            f"  ({1e9 * one_period / 1874:.0f} ns/step)"
+        )
+        print(
+            f"[{backend:6s}]   set-up (vectorised road load, kernel inputs):       {1e3 * setup:8.3f} ms"
+        )
+        print(
+            f"[{backend:6s}]   first call in this process:                         {1e3 * cold[backend]:8.3f} ms"
+        )
 
     def optimise_all():
         out = {}
         for cycle in (ftp75, mixed):
             for name, curve in curves.items():
-                out[cycle.name, name] = optimise_final_multiplier(KersProblem(CITY_CAR, KersUnit(curve), cycle))
+                out[cycle.name, name] = optimise_final_multiplier(
+                    KersProblem(CITY_CAR, KersUnit(curve), cycle)
+                )
         return out
 
     t0 = time.perf_counter()
@@ -71,12 +91,16 @@ def main() -> None:
     first = time.perf_counter() - t0
     warm = _median_time(optimise_all, 5)
     n_eval = sum(o.n_evaluations for o in optima.values())
-    print(f"final-multiplier optimisation, 3 variators x 2 cycles ({n_eval} periodic simulations): "
-          f"{1e3 * warm:8.1f} ms  (first in process: {1e3 * first:.1f} ms)")
+    print(
+        f"final-multiplier optimisation, 3 variators x 2 cycles ({n_eval} periodic simulations): "
+        f"{1e3 * warm:8.1f} ms  (first in process: {1e3 * first:.1f} ms)"
+    )
     for (cycle, name), o in optima.items():
         r = o.result
-        print(f"    {cycle:9s} {name}: tau_FM = {o.ratio:6.2f}  boost = {100 * r.kers_boost:6.2f} %  "
-              f"round trip = {100 * r.round_trip_efficiency:6.2f} %  audit = {r.energy_audit_relative_error:.1e}")
+        print(
+            f"    {cycle:9s} {name}: tau_FM = {o.ratio:6.2f}  boost = {100 * r.kers_boost:6.2f} %  "
+            f"round trip = {100 * r.round_trip_efficiency:6.2f} %  audit = {r.energy_audit_relative_error:.1e}"
+        )
 
 
 if __name__ == "__main__":

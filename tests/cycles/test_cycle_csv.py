@@ -20,7 +20,10 @@ def test_kph_column_is_converted_to_mps(tmp_path):
     assert cycle.distance == pytest.approx(20.0, rel=1e-15)  # trapezoid: 5 + 15 m
 
 
-@pytest.mark.parametrize("column,factor", [("speed_mps", 1.0), ("speed_kmh", 1 / 3.6), ("speed_km_h", 1 / 3.6), ("speed_mph", 0.44704)])
+@pytest.mark.parametrize(
+    "column,factor",
+    [("speed_mps", 1.0), ("speed_kmh", 1 / 3.6), ("speed_km_h", 1 / 3.6), ("speed_mph", 0.44704)],
+)
 def test_speed_units(column, factor):
     cycle = parse_cycle_csv(f"time_s,{column}\n0,1\n1,2\n", name="x")
     np.testing.assert_allclose(cycle.speed, np.array([1.0, 2.0]) * factor, rtol=1e-15)
@@ -34,7 +37,9 @@ def test_grade_column_and_comments():
 def test_non_uniform_steps_are_resampled():
     cycle = parse_cycle_csv("time_s,speed_mps\n0,0\n0.5,1\n2,4\n3,4\n", name="x")
     np.testing.assert_array_equal(cycle.time, [0.0, 1.0, 2.0, 3.0])
-    np.testing.assert_allclose(cycle.speed, [0.0, 2.0, 4.0, 4.0], rtol=1e-15)  # linear interpolation
+    np.testing.assert_allclose(
+        cycle.speed, [0.0, 2.0, 4.0, 4.0], rtol=1e-15
+    )  # linear interpolation
 
 
 def test_chosen_time_step(tmp_path):
@@ -74,12 +79,12 @@ def test_missing_file():
 @pytest.mark.parametrize(
     "kwargs,field",
     [
-        (dict(time=[0.0], speed=[0.0]), "time"),
-        (dict(time=[0.0, 1.0], speed=[0.0]), "speed"),
-        (dict(time=[0.0, 0.0], speed=[0.0, 1.0]), r"time\[1\]"),
-        (dict(time=[0.0, 1.0], speed=[0.0, -1.0]), r"speed\[1\]"),
-        (dict(time=[0.0, 1.0], speed=[0.0, np.inf]), r"speed\[1\]"),
-        (dict(time=[0.0, 1.0], speed=[0.0, 1.0], grade=[0.0]), "grade"),
+        ({"time": [0.0], "speed": [0.0]}, "time"),
+        ({"time": [0.0, 1.0], "speed": [0.0]}, "speed"),
+        ({"time": [0.0, 0.0], "speed": [0.0, 1.0]}, r"time\[1\]"),
+        ({"time": [0.0, 1.0], "speed": [0.0, -1.0]}, r"speed\[1\]"),
+        ({"time": [0.0, 1.0], "speed": [0.0, np.inf]}, r"speed\[1\]"),
+        ({"time": [0.0, 1.0], "speed": [0.0, 1.0], "grade": [0.0]}, "grade"),
     ],
 )
 def test_drive_cycle_validation(kwargs, field):

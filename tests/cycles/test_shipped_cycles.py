@@ -16,8 +16,20 @@ KM = 1000.0
 KPH = 1 / 3.6
 
 REQUIRED_NAMES = {
-    "ftp75", "ftp75_with_soak", "udds", "hwfet", "us06", "nedc", "wltc_class3a", "wltc_class3b",
-    "artemis_urban", "artemis_rural", "artemis_motorway130", "artemis_motorway150", "artemis_cadc_full", "ftp_mixed",
+    "ftp75",
+    "ftp75_with_soak",
+    "udds",
+    "hwfet",
+    "us06",
+    "nedc",
+    "wltc_class3a",
+    "wltc_class3b",
+    "artemis_urban",
+    "artemis_rural",
+    "artemis_motorway130",
+    "artemis_motorway150",
+    "artemis_cadc_full",
+    "ftp_mixed",
 }
 
 
@@ -44,13 +56,41 @@ def test_shipped_file_matches_provenance_sha256(name):
 # of each published figure (half a unit of its last digit) unless stated.
 PUBLISHED = [
     # name, duration s, distance km, distance tol km, max speed km/h, max tol km/h
-    ("ftp75", 1874, 17.77, 0.005, 91.2, 0.1),  # file max 91.25 km/h vs 91.2 printed: 0.1 allows the rounding
+    (
+        "ftp75",
+        1874,
+        17.77,
+        0.005,
+        91.2,
+        0.1,
+    ),  # file max 91.25 km/h vs 91.2 printed: 0.1 allows the rounding
     ("udds", 1369, 11.99, 0.005, 91.2, 0.1),
     ("hwfet", 765, 16.48, 0.03, 96.4, 0.05),  # EPA figures range 16.45-16.51 km (10.26 mi)
-    ("us06", 600, 12.85, 0.05, 129.2, 0.05),  # published 12.8-12.9 km; file is 600 s incl. idle tail
-    ("nedc", 1180, 11.007, 0.007, 120.0, 0.05),  # 11.007 km theoretical; 1 Hz trapezoid gives 11.013
+    (
+        "us06",
+        600,
+        12.85,
+        0.05,
+        129.2,
+        0.05,
+    ),  # published 12.8-12.9 km; file is 600 s incl. idle tail
+    (
+        "nedc",
+        1180,
+        11.007,
+        0.007,
+        120.0,
+        0.05,
+    ),  # 11.007 km theoretical; 1 Hz trapezoid gives 11.013
     ("wltc_class3b", 1800, 23.27, 0.005, 131.3, 0.05),
-    ("artemis_urban", 993, 4.87, 0.005, 57.3, 0.5),  # file peak 57.7 vs 57.3 published (PROVENANCE note)
+    (
+        "artemis_urban",
+        993,
+        4.87,
+        0.005,
+        57.3,
+        0.5,
+    ),  # file peak 57.7 vs 57.3 published (PROVENANCE note)
     ("artemis_rural", 1082, 17.27, 0.005, 111.5, 0.05),
     ("artemis_motorway130", 1068, 28.74, 0.005, 131.4, 0.5),  # file 131.8 vs 131.4 published
     ("artemis_motorway150", 1068, 29.55, 0.005, 150.4, 0.05),
@@ -83,7 +123,9 @@ def test_ftp_mixed_is_ftp75_followed_by_hwfet():
     mixed = get_cycle("ftp_mixed")
     np.testing.assert_array_equal(built.time, mixed.time)
     np.testing.assert_array_equal(built.speed, mixed.speed)
-    assert mixed.distance == pytest.approx(get_cycle("ftp75").distance + get_cycle("hwfet").distance, rel=1e-12)
+    assert mixed.distance == pytest.approx(
+        get_cycle("ftp75").distance + get_cycle("hwfet").distance, rel=1e-12
+    )
 
 
 def test_cached_cycle_is_read_only():

@@ -7,7 +7,13 @@ import numpy as np
 import pytest
 
 from toroidal.driveline import (
-    Clutch, FinalMultiplier, Flywheel, KersUnit, RAD_S_PER_RPM, VariatorEfficiency, slip_power,
+    RAD_S_PER_RPM,
+    Clutch,
+    FinalMultiplier,
+    Flywheel,
+    KersUnit,
+    VariatorEfficiency,
+    slip_power,
 )
 from toroidal.errors import InputError
 
@@ -40,11 +46,11 @@ def test_spin_loss_quadratic_and_off_by_default():
 @pytest.mark.parametrize(
     "kwargs,field",
     [
-        (dict(inertia=-0.01), "inertia"),
-        (dict(inertia=0.0), "inertia"),
-        (dict(min_speed=2000.0, max_speed=2000.0), "min_speed"),
-        (dict(min_speed=2500.0, max_speed=2000.0), "min_speed"),
-        (dict(spin_loss_at_max_speed=-1.0), "spin_loss"),
+        ({"inertia": -0.01}, "inertia"),
+        ({"inertia": 0.0}, "inertia"),
+        ({"min_speed": 2000.0, "max_speed": 2000.0}, "min_speed"),
+        ({"min_speed": 2500.0, "max_speed": 2000.0}, "min_speed"),
+        ({"spin_loss_at_max_speed": -1.0}, "spin_loss"),
     ],
 )
 def test_flywheel_rejects_bad_values(kwargs, field):
@@ -66,7 +72,9 @@ def test_final_multiplier_ratio_positive():
 
 def test_clutch_slip_power_and_capacity():
     assert slip_power(-10.0, 100.0, 120.0) == pytest.approx(200.0)
-    np.testing.assert_allclose(Clutch().slip_power(np.array([1.0, 2.0]), 5.0, np.array([5.0, 3.0])), [0.0, 4.0])
+    np.testing.assert_allclose(
+        Clutch().slip_power(np.array([1.0, 2.0]), 5.0, np.array([5.0, 3.0])), [0.0, 4.0]
+    )
     assert Clutch().torque_capacity == math.inf
     with pytest.raises(InputError, match="clutch_torque_capacity"):
         Clutch(torque_capacity=-5.0)
@@ -77,8 +85,12 @@ def test_synthetic_curve_symmetry_and_interpolation():
     s = np.array([0.6, 0.8, 1.3, 1.9])
     # nu_r(s) = nu_f(1/s), the symmetry of the article's variators; within the piecewise-linear
     # interpolation error (h = 0.05, |nu''| <= 0.5 -> h^2/8 |nu''| < 2e-4)
-    np.testing.assert_allclose(curve.reverse_efficiency(s), curve.forward_efficiency(1 / s), atol=2e-4)
-    np.testing.assert_array_equal(curve.forward_efficiency(curve.ratio), curve.forward)  # nodes exact
+    np.testing.assert_allclose(
+        curve.reverse_efficiency(s), curve.forward_efficiency(1 / s), atol=2e-4
+    )
+    np.testing.assert_array_equal(
+        curve.forward_efficiency(curve.ratio), curve.forward
+    )  # nodes exact
     assert curve.ratio_range == (0.5, 2.0)
     assert curve.forward_efficiency(1.0) == pytest.approx(0.95, abs=1e-12)
 
@@ -86,17 +98,17 @@ def test_synthetic_curve_symmetry_and_interpolation():
 @pytest.mark.parametrize(
     "kwargs,field",
     [
-        (dict(forward=[0.9, 1.1]), "forward"),
-        (dict(reverse=[0.0, 0.9]), "reverse"),
-        (dict(forward=[0.9, math.nan]), "forward"),
-        (dict(ratio=[2.0, 0.5]), "ratio"),
-        (dict(ratio=[0.5]), "ratio"),
-        (dict(forward=[0.9, 0.9, 0.9]), "forward"),
-        (dict(torque_capacity=0.0), "variator_torque_capacity"),
+        ({"forward": [0.9, 1.1]}, "forward"),
+        ({"reverse": [0.0, 0.9]}, "reverse"),
+        ({"forward": [0.9, math.nan]}, "forward"),
+        ({"ratio": [2.0, 0.5]}, "ratio"),
+        ({"ratio": [0.5]}, "ratio"),
+        ({"forward": [0.9, 0.9, 0.9]}, "forward"),
+        ({"torque_capacity": 0.0}, "variator_torque_capacity"),
     ],
 )
 def test_variator_efficiency_validation(kwargs, field):
-    base = dict(name="v", ratio=[0.5, 2.0], forward=[0.9, 0.9], reverse=[0.9, 0.9])
+    base = {"name": "v", "ratio": [0.5, 2.0], "forward": [0.9, 0.9], "reverse": [0.9, 0.9]}
     with pytest.raises(InputError, match=field):
         VariatorEfficiency(**{**base, **kwargs})
 

@@ -30,7 +30,9 @@ def _load(tmp_path, text):
 def test_example_file_is_the_city_car():
     setup = load_driveline_toml(EXAMPLE)
     fields = [f.name for f in dataclasses.fields(CITY_CAR) if f.name != "source"]
-    assert {f: getattr(setup.vehicle, f) for f in fields} == {f: getattr(CITY_CAR, f) for f in fields}
+    assert {f: getattr(setup.vehicle, f) for f in fields} == {
+        f: getattr(CITY_CAR, f) for f in fields
+    }
     assert setup.flywheel.min_speed == pytest.approx(Flywheel().min_speed, rel=1e-15)
     assert setup.flywheel.max_speed == pytest.approx(Flywheel().max_speed, rel=1e-15)
     assert setup.final_multiplier.efficiency == 0.97
@@ -38,7 +40,9 @@ def test_example_file_is_the_city_car():
 
 
 def test_minimal_file_uses_defaults_and_converts_rpm(tmp_path):
-    setup = _load(tmp_path, VEHICLE + "[flywheel]\nmax_speed_rpm = 30000\n[final_multiplier]\nratio = 18\n")
+    setup = _load(
+        tmp_path, VEHICLE + "[flywheel]\nmax_speed_rpm = 30000\n[final_multiplier]\nratio = 18\n"
+    )
     assert setup.vehicle.name == "car"
     assert setup.vehicle.air_density == 1.20
     assert setup.flywheel.max_speed == pytest.approx(30000 * 2 * 3.141592653589793 / 60, rel=1e-15)

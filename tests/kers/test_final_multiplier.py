@@ -35,8 +35,14 @@ def test_optimum_near_the_rule_of_thumb(optimum):
     assert grid[10.0] < 0.8 * optimum.kers_boost and grid[40.0] < 0.8 * optimum.kers_boost
 
 
-@pytest.mark.parametrize("kwargs,field", [(dict(bounds=(10.0, 5.0)), "bounds"), (dict(grid_step=0.0), "grid_step"),
-                                          (dict(bounds=(-1.0, 5.0)), r"bounds\[0\]")])
+@pytest.mark.parametrize(
+    "kwargs,field",
+    [
+        ({"bounds": (10.0, 5.0)}, "bounds"),
+        ({"grid_step": 0.0}, "grid_step"),
+        ({"bounds": (-1.0, 5.0)}, r"bounds\[0\]"),
+    ],
+)
 def test_bad_search_arguments(problem, kwargs, field):
     with pytest.raises(InputError, match=field):
         optimise_final_multiplier(problem, **kwargs)

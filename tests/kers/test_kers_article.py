@@ -18,8 +18,12 @@ CYCLES = ("ftp75", "ftp_mixed")
 VARIATORS = ("dftv", "shtv", "sftv")
 # Article section 5.3, in per cent.
 ARTICLE_BOOST = {
-    ("ftp75", "dftv"): 20.4, ("ftp75", "shtv"): 20.2, ("ftp75", "sftv"): 18.4,
-    ("ftp_mixed", "dftv"): 11.5, ("ftp_mixed", "shtv"): 11.3, ("ftp_mixed", "sftv"): 10.2,
+    ("ftp75", "dftv"): 20.4,
+    ("ftp75", "shtv"): 20.2,
+    ("ftp75", "sftv"): 18.4,
+    ("ftp_mixed", "dftv"): 11.5,
+    ("ftp_mixed", "shtv"): 11.3,
+    ("ftp_mixed", "sftv"): 10.2,
 }
 
 

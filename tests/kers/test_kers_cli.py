@@ -14,8 +14,16 @@ from toroidal.kers import simulate_kers
 
 EXAMPLE = str(pathlib.Path(__file__).parents[2] / "examples" / "city_car.toml")
 ENERGY_KEYS = {
-    "traction_demand", "braking_demand", "kers_delivered", "kers_recovered", "variator_loss",
-    "final_multiplier_loss", "clutch_slip_loss", "flywheel_loss", "friction_brakes", "engine_supplied",
+    "traction_demand",
+    "braking_demand",
+    "kers_delivered",
+    "kers_recovered",
+    "variator_loss",
+    "final_multiplier_loss",
+    "clutch_slip_loss",
+    "flywheel_loss",
+    "friction_brakes",
+    "engine_supplied",
 }
 
 
@@ -30,7 +38,11 @@ def test_cycles_json(capsys):
     assert [c["name"] for c in data["cycles"]] == list(CYCLE_NAMES)
     ftp = data["cycles"][0]
     stats = get_cycle("ftp75").statistics()
-    assert (ftp["duration_s"], ftp["distance_m"], ftp["max_speed_mps"]) == (stats.duration, stats.distance, stats.max_speed)
+    assert (ftp["duration_s"], ftp["distance_m"], ftp["max_speed_mps"]) == (
+        stats.duration,
+        stats.distance,
+        stats.max_speed,
+    )
     assert ftp["mean_speed_kph"] == pytest.approx(stats.mean_speed * 3.6, rel=1e-15)
 
 
@@ -45,7 +57,12 @@ def test_road_load_json(capsys):
     rl = compute_road_load(CITY_CAR, get_cycle("ftp75"))
     assert data["cycle"] == "ftp75" and data["duration_s"] == 1874.0
     assert data["distance_m"] == pytest.approx(17770, abs=1)
-    for key in ("positive_wheel_energy", "negative_wheel_energy", "positive_propshaft_energy", "negative_propshaft_energy"):
+    for key in (
+        "positive_wheel_energy",
+        "negative_wheel_energy",
+        "positive_propshaft_energy",
+        "negative_propshaft_energy",
+    ):
         assert data[key + "_j"] == getattr(rl, key)
 
 
@@ -58,27 +75,67 @@ def test_road_load_of_a_user_csv_and_table(capsys, tmp_path):
 
 
 def test_kers_json_with_given_ratio(capsys):
-    data = _json(capsys, ["kers", "--variator", "dftv", "--cycle", "ftp75", "--final-multiplier-ratio", "21", "--json"])
-    assert {"variator", "cycle", "kers_boost", "round_trip_efficiency", "final_multiplier_ratio",
-            "energy_audit_relative_error", "energies_j"} <= set(data)
+    data = _json(
+        capsys,
+        [
+            "kers",
+            "--variator",
+            "dftv",
+            "--cycle",
+            "ftp75",
+            "--final-multiplier-ratio",
+            "21",
+            "--json",
+        ],
+    )
+    assert {
+        "variator",
+        "cycle",
+        "kers_boost",
+        "round_trip_efficiency",
+        "final_multiplier_ratio",
+        "energy_audit_relative_error",
+        "energies_j",
+    } <= set(data)
     assert ENERGY_KEYS <= set(data["energies_j"])
-    expected = simulate_kers(CITY_CAR, KersUnit(variator_efficiency("dftv")), get_cycle("ftp75"), final_multiplier_ratio=21.0)
+    expected = simulate_kers(
+        CITY_CAR,
+        KersUnit(variator_efficiency("dftv")),
+        get_cycle("ftp75"),
+        final_multiplier_ratio=21.0,
+    )
     assert data["kers_boost"] == expected.kers_boost
     assert data["final_multiplier_ratio"] == 21.0 and data["final_multiplier_optimised"] is False
     assert data["energy_audit_relative_error"] < 1e-9
 
 
 def test_kers_optimises_without_ratio_and_reads_vehicle_file(capsys):
-    data = _json(capsys, ["kers", "--variator", "shtv", "--cycle", "udds", "--vehicle", EXAMPLE, "--json"])
+    data = _json(
+        capsys, ["kers", "--variator", "shtv", "--cycle", "udds", "--vehicle", EXAMPLE, "--json"]
+    )
     assert data["final_multiplier_optimised"] is True
     assert 4.0 <= data["final_multiplier_ratio"] <= 60.0
-    fixed = _json(capsys, ["kers", "--variator", "shtv", "--cycle", "udds", "--json",
-                           "--final-multiplier-ratio", str(data["final_multiplier_ratio"])])
+    fixed = _json(
+        capsys,
+        [
+            "kers",
+            "--variator",
+            "shtv",
+            "--cycle",
+            "udds",
+            "--json",
+            "--final-multiplier-ratio",
+            str(data["final_multiplier_ratio"]),
+        ],
+    )
     assert fixed["kers_boost"] == pytest.approx(data["kers_boost"], rel=1e-12)
 
 
 def test_kers_table(capsys):
-    assert main(["kers", "--variator", "dftv", "--cycle", "udds", "--final-multiplier-ratio", "20"]) == 0
+    assert (
+        main(["kers", "--variator", "dftv", "--cycle", "udds", "--final-multiplier-ratio", "20"])
+        == 0
+    )
     out = capsys.readouterr().out
     assert "KERS boost" in out and "round-trip" in out and "clutch_slip_loss" in out
 
@@ -96,8 +153,14 @@ BAD_TOML = {
     "argv,expect",
     [
         (["road-load", "--cycle", "ftp99"], "cycle = 'ftp99'"),
-        (["kers", "--variator", "xtv", "--cycle", "ftp75", "--final-multiplier-ratio", "20"], "variator = 'xtv'"),
-        (["kers", "--variator", "dftv", "--cycle", "ftp75", "--final-multiplier-ratio", "-2"], "--final-multiplier-ratio"),
+        (
+            ["kers", "--variator", "xtv", "--cycle", "ftp75", "--final-multiplier-ratio", "20"],
+            "variator = 'xtv'",
+        ),
+        (
+            ["kers", "--variator", "dftv", "--cycle", "ftp75", "--final-multiplier-ratio", "-2"],
+            "--final-multiplier-ratio",
+        ),
         (["road-load", "--cycle", "/nonexistent/trip.csv"], "No such file"),
         (["road-load", "--cycle", "ftp75", "--vehicle", "/nonexistent/car.toml"], "No such file"),
     ],
@@ -109,9 +172,16 @@ def test_errors_exit_2_without_traceback(capsys, argv, expect):
     assert "Traceback" not in err and err.count("\n") == 1
 
 
-@pytest.mark.parametrize("case,expect", [("negative_mass", "mass = -5"), ("efficiency", "final_drive_efficiency = 1.3"),
-                                         ("flywheel_window", "min_speed"), ("negative_inertia", "inertia = -1"),
-                                         ("syntax", "malformed TOML")])
+@pytest.mark.parametrize(
+    "case,expect",
+    [
+        ("negative_mass", "mass = -5"),
+        ("efficiency", "final_drive_efficiency = 1.3"),
+        ("flywheel_window", "min_speed"),
+        ("negative_inertia", "inertia = -1"),
+        ("syntax", "malformed TOML"),
+    ],
+)
 def test_bad_vehicle_file_exits_2(capsys, tmp_path, case, expect):
     path = tmp_path / f"{case}.toml"
     path.write_text(BAD_TOML[case])
@@ -123,7 +193,10 @@ def test_bad_vehicle_file_exits_2(capsys, tmp_path, case, expect):
 def test_corrupt_cycle_csv_exits_2(capsys, tmp_path):
     path = tmp_path / "broken.csv"
     path.write_text("time_s,speed_mps\n0,0\n1,2\n1,3\n")
-    assert main(["kers", "--variator", "dftv", "--cycle", str(path), "--final-multiplier-ratio", "20"]) == 2
+    assert (
+        main(["kers", "--variator", "dftv", "--cycle", str(path), "--final-multiplier-ratio", "20"])
+        == 2
+    )
     err = capsys.readouterr().err
     assert "line 4: time_s = '1'" in err and "Traceback" not in err
 
@@ -131,8 +204,12 @@ def test_corrupt_cycle_csv_exits_2(capsys, tmp_path):
 def test_subprocess_exit_status_and_stderr(tmp_path):
     path = tmp_path / "broken.csv"
     path.write_text("time_s,speed_kph\n0,0\n1,-3\n")
-    proc = subprocess.run([sys.executable, "-m", "toroidal.cli.main", "road-load", "--cycle", str(path), "--json"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "toroidal.cli.main", "road-load", "--cycle", str(path), "--json"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert proc.returncode == 2
     assert proc.stdout == ""
     assert "line 3: speed_kph = '-3'" in proc.stderr and "Traceback" not in proc.stderr

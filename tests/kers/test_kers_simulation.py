@@ -7,15 +7,33 @@ import numpy as np
 import pytest
 
 from toroidal.cycles import get_cycle
-from toroidal.driveline import CITY_CAR, Clutch, FinalMultiplier, Flywheel, KersUnit, VariatorEfficiency
+from toroidal.driveline import (
+    CITY_CAR,
+    Clutch,
+    FinalMultiplier,
+    Flywheel,
+    KersUnit,
+    VariatorEfficiency,
+)
 from toroidal.errors import InputError
-from toroidal.kers import GreedyChargeSustaining, KersCommand, KersProblem, PeriodicConvergenceWarning, simulate_kers
+from toroidal.kers import (
+    GreedyChargeSustaining,
+    KersCommand,
+    KersProblem,
+    PeriodicConvergenceWarning,
+    simulate_kers,
+)
 from toroidal.kers.stepper import BOOST, IDLE, RECOVER, numba_available
 
 # The audit closes to rounding by construction: ~1e-16 per step, a few thousand steps.
 AUDIT_TOL = 1e-9
 
-BACKENDS = ["python", pytest.param("numba", marks=pytest.mark.skipif(not numba_available(), reason="numba not installed"))]
+BACKENDS = [
+    "python",
+    pytest.param(
+        "numba", marks=pytest.mark.skipif(not numba_available(), reason="numba not installed")
+    ),
+]
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +46,9 @@ def ftp75_result(kers):
     return simulate_kers(CITY_CAR, kers, get_cycle("ftp75"))
 
 
-@pytest.mark.parametrize("cycle", ["ftp75", "ftp_mixed", "us06", "artemis_urban", "ftp75_with_soak"])
+@pytest.mark.parametrize(
+    "cycle", ["ftp75", "ftp_mixed", "us06", "artemis_urban", "ftp75_with_soak"]
+)
 @pytest.mark.parametrize("loss_w", [0.0, 150.0])
 def test_energy_audit_closes(kers, cycle, loss_w):
     unit = dataclasses.replace(kers, flywheel=Flywheel(spin_loss_at_max_speed=loss_w))
@@ -49,13 +69,19 @@ def test_energies_by_destination_add_up(ftp75_result):
         if name != "flywheel_energy_change":
             assert value >= 0, name
     assert ftp75_result.kers_boost == pytest.approx(e.kers_delivered / e.traction_demand, rel=1e-15)
-    assert ftp75_result.round_trip_efficiency == pytest.approx(e.kers_delivered / e.kers_recovered, rel=1e-15)
+    assert ftp75_result.round_trip_efficiency == pytest.approx(
+        e.kers_delivered / e.kers_recovered, rel=1e-15
+    )
 
 
 def test_denominator_of_boost_is_positive_propshaft_energy(kers, ftp75_result):
     problem = KersProblem(CITY_CAR, kers, get_cycle("ftp75"))
-    assert ftp75_result.energies.traction_demand == pytest.approx(problem.road_load.positive_propshaft_energy, rel=1e-12)
-    assert ftp75_result.energies.braking_demand == pytest.approx(-problem.road_load.negative_propshaft_energy, rel=1e-12)
+    assert ftp75_result.energies.traction_demand == pytest.approx(
+        problem.road_load.positive_propshaft_energy, rel=1e-12
+    )
+    assert ftp75_result.energies.braking_demand == pytest.approx(
+        -problem.road_load.negative_propshaft_energy, rel=1e-12
+    )
 
 
 def test_history_is_consistent_with_energies(kers, ftp75_result):
@@ -77,7 +103,11 @@ def test_history_is_consistent_with_energies(kers, ftp75_result):
     assert slip.sum() == pytest.approx(e.clutch_slip_loss, rel=1e-9)
     # the clutch passes torque only from its faster half to its slower one
     w2 = h.propshaft_speed[active]
-    faster_side_ok = np.where(h.kers_torque[active] > 0, clutch_speed >= w2 * (1 - 1e-12), clutch_speed <= w2 * (1 + 1e-12))
+    faster_side_ok = np.where(
+        h.kers_torque[active] > 0,
+        clutch_speed >= w2 * (1 - 1e-12),
+        clutch_speed <= w2 * (1 + 1e-12),
+    )
     assert faster_side_ok.all()
     # never more than the demand, same sign
     assert np.all(np.abs(h.kers_torque) <= np.abs(h.demand_torque) * (1 + 1e-12))
@@ -108,13 +138,17 @@ def test_non_convergence_warns(kers):
 @pytest.mark.parametrize("loss_w", [0.0, 120.0])
 def test_greedy_kernel_equals_strategy_reference_loop(kers, backend, loss_w):
     """The compiled/CPython greedy kernel and the generic strategy loop give the same run."""
-    unit = dataclasses.replace(kers, flywheel=Flywheel(spin_loss_at_max_speed=loss_w), clutch=Clutch(torque_capacity=90.0))
+    unit = dataclasses.replace(
+        kers, flywheel=Flywheel(spin_loss_at_max_speed=loss_w), clutch=Clutch(torque_capacity=90.0)
+    )
     strategy = GreedyChargeSustaining(recovery_fraction=0.8, boost_fraction=0.9)
     fast = simulate_kers(CITY_CAR, unit, get_cycle("ftp75"), strategy=strategy, backend=backend)
     ref = simulate_kers(CITY_CAR, unit, get_cycle("ftp75"), strategy=strategy, backend="reference")
     assert fast.backend == backend and ref.backend == "reference"
     # identical operation order: equal to rounding
-    np.testing.assert_allclose(fast.history.kers_torque, ref.history.kers_torque, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(
+        fast.history.kers_torque, ref.history.kers_torque, rtol=1e-12, atol=1e-12
+    )
     np.testing.assert_array_equal(fast.history.mode, ref.history.mode)
     for name, value in ref.energies.as_dict().items():
         assert getattr(fast.energies, name) == pytest.approx(value, rel=1e-12, abs=1e-6), name
@@ -128,7 +162,9 @@ def test_torque_capacity_limits_exchange(kers):
 
 
 def test_disabled_strategy_uses_no_kers(kers):
-    result = simulate_kers(CITY_CAR, kers, get_cycle("ftp75"), strategy=GreedyChargeSustaining(0.0, 0.0))
+    result = simulate_kers(
+        CITY_CAR, kers, get_cycle("ftp75"), strategy=GreedyChargeSustaining(0.0, 0.0)
+    )
     assert result.kers_boost == 0.0 and result.energies.kers_recovered == 0.0
     assert math.isnan(result.round_trip_efficiency)
     assert result.summary()["round_trip_efficiency"] is None
@@ -141,14 +177,19 @@ def test_lossless_chain_loses_only_clutch_slip(kers):
     result = simulate_kers(CITY_CAR, unit, get_cycle("ftp75"))
     e = result.energies
     assert e.variator_loss == 0.0 and e.final_multiplier_loss == 0.0
-    assert e.kers_recovered - e.kers_delivered - e.flywheel_energy_change == pytest.approx(e.clutch_slip_loss, rel=1e-9)
+    assert e.kers_recovered - e.kers_delivered - e.flywheel_energy_change == pytest.approx(
+        e.clutch_slip_loss, rel=1e-9
+    )
 
 
 def test_better_variator_gives_more_boost():
     good = KersUnit(VariatorEfficiency.synthetic(peak=0.97))
     poor = KersUnit(VariatorEfficiency.synthetic(peak=0.90))
     cycle = get_cycle("ftp75")
-    assert simulate_kers(CITY_CAR, good, cycle).kers_boost > simulate_kers(CITY_CAR, poor, cycle).kers_boost
+    assert (
+        simulate_kers(CITY_CAR, good, cycle).kers_boost
+        > simulate_kers(CITY_CAR, poor, cycle).kers_boost
+    )
 
 
 class AlwaysAskTooMuch:
@@ -170,17 +211,25 @@ def test_custom_strategy_through_the_protocol(kers):
 def test_dataframe(ftp75_result):
     df = ftp75_result.to_dataframe()
     assert len(df) == 1874
-    assert {"time_s", "speed_mps", "demand_torque_n_m", "kers_torque_n_m", "flywheel_speed_rad_s", "variator_ratio", "mode"} <= set(df.columns)
+    assert {
+        "time_s",
+        "speed_mps",
+        "demand_torque_n_m",
+        "kers_torque_n_m",
+        "flywheel_speed_rad_s",
+        "variator_ratio",
+        "mode",
+    } <= set(df.columns)
     assert set(df["mode"].cat.categories) == {"idle", "recover", "boost"}
 
 
 @pytest.mark.parametrize(
     "kwargs,field",
     [
-        (dict(strategy=object()), "strategy"),
-        (dict(backend="fortran"), "backend"),
-        (dict(final_multiplier_ratio=-3.0), "final_multiplier_ratio"),
-        (dict(speed_tolerance=0.0), "speed_tolerance"),
+        ({"strategy": object()}, "strategy"),
+        ({"backend": "fortran"}, "backend"),
+        ({"final_multiplier_ratio": -3.0}, "final_multiplier_ratio"),
+        ({"speed_tolerance": 0.0}, "speed_tolerance"),
     ],
 )
 def test_bad_simulation_arguments(kers, kwargs, field):

@@ -31,7 +31,10 @@ def _print_json(obj) -> None:
 def _table(rows, headers) -> str:
     cells = [headers] + [[str(c) for c in row] for row in rows]
     widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
-    lines = ["  ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths))) for r in cells]
+    lines = [
+        "  ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths)))
+        for r in cells
+    ]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 
@@ -55,15 +58,28 @@ def _run_kers(args) -> int:
         _print_json(summary)
         return 0
     e = result.energies
-    rt = "n/a" if summary["round_trip_efficiency"] is None else f"{100 * result.round_trip_efficiency:.2f} %"
+    rt = (
+        "n/a"
+        if summary["round_trip_efficiency"] is None
+        else f"{100 * result.round_trip_efficiency:.2f} %"
+    )
     print(f"KERS on {cycle.name!r}: variator {result.variator}, vehicle {result.vehicle}")
     print(f"  KERS boost (eq. 17)             {100 * result.kers_boost:8.2f} %")
     print(f"  round-trip efficiency (eq. 18)  {rt:>10}")
-    print(f"  final multiplier ratio          {result.final_multiplier_ratio:8.3f}  ({'optimised' if optimised else 'given'})")
-    print(f"  periods to steady state         {result.periods:8d}  ({'converged' if result.converged else 'NOT converged'})")
+    print(
+        f"  final multiplier ratio          {result.final_multiplier_ratio:8.3f}  ({'optimised' if optimised else 'given'})"
+    )
+    print(
+        f"  periods to steady state         {result.periods:8d}  ({'converged' if result.converged else 'NOT converged'})"
+    )
     print(f"  energy audit relative error     {result.energy_audit_relative_error:10.2e}")
     print()
-    print(_table([(name, f"{value / 1e3:.2f}") for name, value in e.as_dict().items()], ["energy (propshaft)", "kJ"]))
+    print(
+        _table(
+            [(name, f"{value / 1e3:.2f}") for name, value in e.as_dict().items()],
+            ["energy (propshaft)", "kJ"],
+        )
+    )
     return 0
 
 
@@ -85,10 +101,20 @@ def _run_road_load(args) -> int:
     if args.json:
         _print_json(out)
         return 0
-    print(f"Road load of {setup.vehicle.name!r} on {cycle.name!r}: {rl.duration:.0f} s, {rl.distance / 1e3:.3f} km")
+    print(
+        f"Road load of {setup.vehicle.name!r} on {cycle.name!r}: {rl.duration:.0f} s, {rl.distance / 1e3:.3f} km"
+    )
     rows = [
-        ("wheels", f"{rl.positive_wheel_energy / 1e6:.4f}", f"{rl.negative_wheel_energy / 1e6:.4f}"),
-        ("propshaft", f"{rl.positive_propshaft_energy / 1e6:.4f}", f"{rl.negative_propshaft_energy / 1e6:.4f}"),
+        (
+            "wheels",
+            f"{rl.positive_wheel_energy / 1e6:.4f}",
+            f"{rl.negative_wheel_energy / 1e6:.4f}",
+        ),
+        (
+            "propshaft",
+            f"{rl.positive_propshaft_energy / 1e6:.4f}",
+            f"{rl.negative_propshaft_energy / 1e6:.4f}",
+        ),
     ]
     print(_table(rows, ["section", "positive MJ", "negative MJ"]))
     return 0
@@ -115,7 +141,13 @@ def _run_cycles(args) -> int:
         _print_json({"cycles": entries})
         return 0
     rows = [
-        (e["name"], f"{e['duration_s']:.0f}", f"{e['distance_m'] / 1e3:.3f}", f"{e['mean_speed_kph']:.2f}", f"{e['max_speed_kph']:.1f}")
+        (
+            e["name"],
+            f"{e['duration_s']:.0f}",
+            f"{e['distance_m'] / 1e3:.3f}",
+            f"{e['mean_speed_kph']:.2f}",
+            f"{e['max_speed_kph']:.1f}",
+        )
         for e in entries
     ]
     print(_table(rows, ["cycle", "duration s", "distance km", "mean km/h", "max km/h"]))
@@ -125,18 +157,28 @@ def _run_cycles(args) -> int:
 def register(subparsers) -> None:
     """Add the ``kers``, ``road-load`` and ``cycles`` subcommands."""
     cycle_help = "a shipped cycle (see 'toroidal cycles') or a CSV file ending in .csv (time_s, speed_mps or speed_kph)"
-    vehicle_help = "vehicle TOML file (see examples/city_car.toml); the article's city car by default"
+    vehicle_help = (
+        "vehicle TOML file (see examples/city_car.toml); the article's city car by default"
+    )
 
-    p = subparsers.add_parser("kers", help="simulate the flywheel KERS on a drive cycle (boost, round trip, energies)")
+    p = subparsers.add_parser(
+        "kers", help="simulate the flywheel KERS on a drive cycle (boost, round trip, energies)"
+    )
     p.add_argument("--variator", required=True, help="variator preset: shtv, sftv or dftv")
     p.add_argument("--cycle", required=True, help=cycle_help)
     p.add_argument("--vehicle", help=vehicle_help)
-    p.add_argument("--final-multiplier-ratio", type=float, default=None,
-                   help="fixed final multiplier ratio tau_FM; optimised for the variator and cycle when omitted")
+    p.add_argument(
+        "--final-multiplier-ratio",
+        type=float,
+        default=None,
+        help="fixed final multiplier ratio tau_FM; optimised for the variator and cycle when omitted",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run_kers)
 
-    p = subparsers.add_parser("road-load", help="wheel and propshaft energies of a vehicle on a cycle")
+    p = subparsers.add_parser(
+        "road-load", help="wheel and propshaft energies of a vehicle on a cycle"
+    )
     p.add_argument("--cycle", required=True, help=cycle_help)
     p.add_argument("--vehicle", help=vehicle_help)
     p.add_argument("--json", action="store_true", help="print one JSON object")

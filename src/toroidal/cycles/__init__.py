@@ -5,14 +5,14 @@ from toroidal.cycles.cycle import CycleStatistics, DriveCycle
 from toroidal.cycles.registry import CYCLE_NAMES, CYCLES, CycleSpec, get_cycle, load_cycle
 
 __all__ = [
-    "DriveCycle",
-    "CycleStatistics",
-    "read_cycle_csv",
-    "parse_cycle_csv",
-    "SPEED_COLUMNS",
-    "CycleSpec",
     "CYCLES",
     "CYCLE_NAMES",
+    "SPEED_COLUMNS",
+    "CycleSpec",
+    "CycleStatistics",
+    "DriveCycle",
     "get_cycle",
     "load_cycle",
+    "parse_cycle_csv",
+    "read_cycle_csv",
 ]

@@ -23,7 +23,7 @@ from pathlib import Path
 from toroidal.cycles.cycle import DriveCycle
 from toroidal.errors import InputError, check_positive
 
-__all__ = ["SPEED_COLUMNS", "read_cycle_csv", "parse_cycle_csv", "DEFAULT_RESAMPLE_STEP"]
+__all__ = ["DEFAULT_RESAMPLE_STEP", "SPEED_COLUMNS", "parse_cycle_csv", "read_cycle_csv"]
 
 #: Speed column names and the factor that converts each to m/s.
 SPEED_COLUMNS = {
@@ -40,7 +40,9 @@ GRADE_COLUMN = "grade"
 DEFAULT_RESAMPLE_STEP = 1.0
 
 
-def read_cycle_csv(path: str | os.PathLike, *, name: str | None = None, time_step: float | None = None) -> DriveCycle:
+def read_cycle_csv(
+    path: str | os.PathLike, *, name: str | None = None, time_step: float | None = None
+) -> DriveCycle:
     """Read a drive cycle from a CSV file.
 
     Parameters
@@ -71,7 +73,9 @@ def read_cycle_csv(path: str | os.PathLike, *, name: str | None = None, time_ste
     return parse_cycle_csv(text, name=name or path.stem, origin=str(path), time_step=time_step)
 
 
-def parse_cycle_csv(text: str, *, name: str, origin: str = "<text>", time_step: float | None = None) -> DriveCycle:
+def parse_cycle_csv(
+    text: str, *, name: str, origin: str = "<text>", time_step: float | None = None
+) -> DriveCycle:
     """Parse the text of a cycle CSV file; see :func:`read_cycle_csv`.
 
     ``origin`` names the file in error messages and in the cycle's ``source``.
@@ -90,7 +94,9 @@ def parse_cycle_csv(text: str, *, name: str, origin: str = "<text>", time_step: 
         if column != TIME_COLUMN and column not in SPEED_COLUMNS and column != GRADE_COLUMN:
             raise InputError(f"{origin}: line {header_line}: column", column, allowed)
     if len(set(columns)) != len(columns):
-        raise InputError(f"{origin}: line {header_line}: header", ",".join(columns), "each column once")
+        raise InputError(
+            f"{origin}: line {header_line}: header", ",".join(columns), "each column once"
+        )
     speed_columns = [c for c in columns if c in SPEED_COLUMNS]
     if TIME_COLUMN not in columns or len(speed_columns) != 1:
         raise InputError(f"{origin}: line {header_line}: header", ",".join(columns), allowed)
@@ -110,7 +116,11 @@ def parse_cycle_csv(text: str, *, name: str, origin: str = "<text>", time_step: 
         if v < 0:
             raise InputError(f"{where}: {speed_columns[0]}", row[i_speed].strip(), "a speed >= 0")
         if t <= previous_time:
-            raise InputError(f"{where}: {TIME_COLUMN}", row[i_time].strip(), f"a time > {previous_time:g} s (strictly increasing)")
+            raise InputError(
+                f"{where}: {TIME_COLUMN}",
+                row[i_time].strip(),
+                f"a time > {previous_time:g} s (strictly increasing)",
+            )
         previous_time = t
         time.append(t)
         speed.append(v * to_mps)

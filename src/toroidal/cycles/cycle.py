@@ -13,7 +13,7 @@ import numpy as np
 
 from toroidal.errors import InputError, check_positive
 
-__all__ = ["DriveCycle", "CycleStatistics"]
+__all__ = ["CycleStatistics", "DriveCycle"]
 
 #: Relative tolerance on the time steps for a cycle to count as uniformly sampled. [-]
 UNIFORM_STEP_RTOL = 1e-9
@@ -93,9 +93,13 @@ class DriveCycle:
         if time.size < 2:
             raise InputError("time", f"{time.size} sample(s)", "at least two samples")
         if speed.shape != time.shape:
-            raise InputError("speed", f"{speed.size} samples", f"as many samples as time ({time.size})")
+            raise InputError(
+                "speed", f"{speed.size} samples", f"as many samples as time ({time.size})"
+            )
         if grade.shape != time.shape:
-            raise InputError("grade", f"{grade.size} samples", f"as many samples as time ({time.size})")
+            raise InputError(
+                "grade", f"{grade.size} samples", f"as many samples as time ({time.size})"
+            )
         for name, arr in (("time", time), ("speed", speed), ("grade", grade)):
             bad = ~np.isfinite(arr)
             if bad.any():
@@ -107,7 +111,9 @@ class DriveCycle:
         steps = np.diff(time)
         if (steps <= 0).any():
             i = int(np.argmax(steps <= 0)) + 1
-            raise InputError(f"time[{i}]", float(time[i]), f"a time > {time[i - 1]:g} (strictly increasing)")
+            raise InputError(
+                f"time[{i}]", float(time[i]), f"a time > {time[i - 1]:g} (strictly increasing)"
+            )
         object.__setattr__(self, "time", time)
         object.__setattr__(self, "speed", speed)
         object.__setattr__(self, "grade", grade)
@@ -175,14 +181,17 @@ class DriveCycle:
         dt = float(check_positive("time_step", time_step))
         n_steps = int(np.floor(self.duration / dt * (1.0 + 1e-12)))
         if n_steps < 1:
-            raise InputError("time_step", time_step, f"a step <= the cycle duration ({self.duration:g} s)")
+            raise InputError(
+                "time_step", time_step, f"a step <= the cycle duration ({self.duration:g} s)"
+            )
         new_time = self.time[0] + dt * np.arange(n_steps + 1)
         return DriveCycle(
             name=self.name,
             time=new_time,
             speed=np.interp(new_time, self.time, self.speed),
             grade=np.interp(new_time, self.time, self.grade),
-            source=self.source + (f"; resampled to {dt:g} s" if self.source else f"resampled to {dt:g} s"),
+            source=self.source
+            + (f"; resampled to {dt:g} s" if self.source else f"resampled to {dt:g} s"),
         )
 
     def followed_by(self, other: DriveCycle, name: str | None = None) -> DriveCycle:
@@ -193,7 +202,9 @@ class DriveCycle:
         """
         if not np.isclose(other.speed[0], self.speed[-1], rtol=0.0, atol=1e-9):
             raise InputError(
-                "other.speed[0]", float(other.speed[0]), f"the last speed of {self.name!r} ({self.speed[-1]:g} m/s)"
+                "other.speed[0]",
+                float(other.speed[0]),
+                f"the last speed of {self.name!r} ({self.speed[-1]:g} m/s)",
             )
         shift = self.time[-1] - other.time[0]
         return DriveCycle(

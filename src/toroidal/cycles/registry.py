@@ -15,7 +15,7 @@ from toroidal.cycles.csv_format import parse_cycle_csv, read_cycle_csv
 from toroidal.cycles.cycle import DriveCycle
 from toroidal.errors import check_choice
 
-__all__ = ["CycleSpec", "CYCLES", "CYCLE_NAMES", "get_cycle", "load_cycle"]
+__all__ = ["CYCLES", "CYCLE_NAMES", "CycleSpec", "get_cycle", "load_cycle"]
 
 _DATA = "data/cycles"
 
@@ -37,19 +37,69 @@ _ARTEMIS = "Andre M., The ARTEMIS European driving cycles, INRETS 2004; via carc
 CYCLES: dict[str, CycleSpec] = {
     spec.name: spec
     for spec in (
-        CycleSpec("ftp75", "ftp75.csv", "FTP-75 (UDDS + bag 3, hot soak omitted)", f"{_EPA}; built from {_FASTSIM}/udds.csv"),
-        CycleSpec("ftp75_with_soak", "ftp75_with_soak.csv", "FTP-75 with the 600 s hot soak as idle", f"{_EPA}; built from {_FASTSIM}/udds.csv"),
+        CycleSpec(
+            "ftp75",
+            "ftp75.csv",
+            "FTP-75 (UDDS + bag 3, hot soak omitted)",
+            f"{_EPA}; built from {_FASTSIM}/udds.csv",
+        ),
+        CycleSpec(
+            "ftp75_with_soak",
+            "ftp75_with_soak.csv",
+            "FTP-75 with the 600 s hot soak as idle",
+            f"{_EPA}; built from {_FASTSIM}/udds.csv",
+        ),
         CycleSpec("udds", "udds.csv", "UDDS (LA-4)", f"{_EPA}; {_FASTSIM}/udds.csv"),
-        CycleSpec("hwfet", "hwfet.csv", "HWFET (highway)", f"US EPA, 40 CFR 600 App. I; {_FASTSIM}/hwfet.csv"),
-        CycleSpec("us06", "us06.csv", "US06 (supplemental FTP)", f"US EPA, 40 CFR 86 App. I; {_FASTSIM}/us06.csv"),
-        CycleSpec("nedc", "nedc.csv", "NEDC (ECE-15 x4 + EUDC)", "UN ECE R83; via wltp 0.1.2a0 (EU JRC, EUPL-1.1+)"),
-        CycleSpec("wltc_class3a", "wltc_class3a.csv", "WLTC class 3a", f"UN GTR 15; {_FASTSIM}/wltc_3a.csv"),
-        CycleSpec("wltc_class3b", "wltc_class3b.csv", "WLTC class 3b", f"UN GTR 15; {_FASTSIM}/wltc_3b.csv"),
+        CycleSpec(
+            "hwfet",
+            "hwfet.csv",
+            "HWFET (highway)",
+            f"US EPA, 40 CFR 600 App. I; {_FASTSIM}/hwfet.csv",
+        ),
+        CycleSpec(
+            "us06",
+            "us06.csv",
+            "US06 (supplemental FTP)",
+            f"US EPA, 40 CFR 86 App. I; {_FASTSIM}/us06.csv",
+        ),
+        CycleSpec(
+            "nedc",
+            "nedc.csv",
+            "NEDC (ECE-15 x4 + EUDC)",
+            "UN ECE R83; via wltp 0.1.2a0 (EU JRC, EUPL-1.1+)",
+        ),
+        CycleSpec(
+            "wltc_class3a",
+            "wltc_class3a.csv",
+            "WLTC class 3a",
+            f"UN GTR 15; {_FASTSIM}/wltc_3a.csv",
+        ),
+        CycleSpec(
+            "wltc_class3b",
+            "wltc_class3b.csv",
+            "WLTC class 3b",
+            f"UN GTR 15; {_FASTSIM}/wltc_3b.csv",
+        ),
         CycleSpec("artemis_urban", "artemis_urban.csv", "Artemis (CADC) urban", _ARTEMIS),
         CycleSpec("artemis_rural", "artemis_rural.csv", "Artemis (CADC) rural road", _ARTEMIS),
-        CycleSpec("artemis_motorway130", "artemis_motorway130.csv", "Artemis (CADC) motorway, 130 km/h variant", _ARTEMIS),
-        CycleSpec("artemis_motorway150", "artemis_motorway150.csv", "Artemis (CADC) motorway, 150 km/h", _ARTEMIS),
-        CycleSpec("artemis_cadc_full", "artemis_cadc_full.csv", "Artemis CADC: urban + rural + motorway-150", _ARTEMIS),
+        CycleSpec(
+            "artemis_motorway130",
+            "artemis_motorway130.csv",
+            "Artemis (CADC) motorway, 130 km/h variant",
+            _ARTEMIS,
+        ),
+        CycleSpec(
+            "artemis_motorway150",
+            "artemis_motorway150.csv",
+            "Artemis (CADC) motorway, 150 km/h",
+            _ARTEMIS,
+        ),
+        CycleSpec(
+            "artemis_cadc_full",
+            "artemis_cadc_full.csv",
+            "Artemis CADC: urban + rural + motorway-150",
+            _ARTEMIS,
+        ),
         CycleSpec(
             "ftp_mixed",
             "ftp75_hwfet_mixed.csv",
@@ -63,7 +113,7 @@ CYCLES: dict[str, CycleSpec] = {
 CYCLE_NAMES: tuple[str, ...] = tuple(CYCLES)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def get_cycle(name: str) -> DriveCycle:
     """A shipped drive cycle by name (read on first use, then cached).
 
@@ -83,9 +133,13 @@ def get_cycle(name: str) -> DriveCycle:
         Unknown name.
     """
     spec = CYCLES[check_choice("cycle", name, CYCLE_NAMES)]
-    text = resources.files("toroidal").joinpath(f"{_DATA}/{spec.filename}").read_text(encoding="utf-8")
+    text = (
+        resources.files("toroidal").joinpath(f"{_DATA}/{spec.filename}").read_text(encoding="utf-8")
+    )
     cycle = parse_cycle_csv(text, name=spec.name, origin=spec.filename)
-    return DriveCycle(name=spec.name, time=cycle.time, speed=cycle.speed, grade=cycle.grade, source=spec.source)
+    return DriveCycle(
+        name=spec.name, time=cycle.time, speed=cycle.speed, grade=cycle.grade, source=spec.source
+    )
 
 
 def load_cycle(name_or_path: str | os.PathLike, *, time_step: float | None = None) -> DriveCycle:

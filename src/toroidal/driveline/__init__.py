@@ -5,22 +5,29 @@ from toroidal.driveline.cvt import VariatorEfficiency, variator_efficiency
 from toroidal.driveline.flywheel import ARTICLE_FLYWHEEL, RAD_S_PER_RPM, Flywheel
 from toroidal.driveline.gears import FinalMultiplier
 from toroidal.driveline.kers_unit import KersUnit
-from toroidal.driveline.vehicle import CITY_CAR, VEHICLES, RoadLoad, Vehicle, compute_road_load, get_vehicle
+from toroidal.driveline.vehicle import (
+    CITY_CAR,
+    VEHICLES,
+    RoadLoad,
+    Vehicle,
+    compute_road_load,
+    get_vehicle,
+)
 
 __all__ = [
-    "Vehicle",
-    "CITY_CAR",
-    "VEHICLES",
-    "get_vehicle",
-    "RoadLoad",
-    "compute_road_load",
-    "Flywheel",
     "ARTICLE_FLYWHEEL",
+    "CITY_CAR",
     "RAD_S_PER_RPM",
-    "FinalMultiplier",
+    "VEHICLES",
     "Clutch",
-    "slip_power",
-    "VariatorEfficiency",
-    "variator_efficiency",
+    "FinalMultiplier",
+    "Flywheel",
     "KersUnit",
+    "RoadLoad",
+    "VariatorEfficiency",
+    "Vehicle",
+    "compute_road_load",
+    "get_vehicle",
+    "slip_power",
+    "variator_efficiency",
 ]

@@ -29,7 +29,9 @@ def slip_power(torque, speed_a, speed_b):
     speed_a, speed_b : array_like
         Speeds of the two halves. [rad/s]
     """
-    return np.abs(torque) * np.abs(np.asarray(speed_a, dtype=float) - np.asarray(speed_b, dtype=float))
+    return np.abs(torque) * np.abs(
+        np.asarray(speed_a, dtype=float) - np.asarray(speed_b, dtype=float)
+    )
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ import numpy as np
 
 from toroidal.errors import InputError, check_in_range, check_positive
 
-__all__ = ["VariatorEfficiency", "variator_efficiency", "DEFAULT_RATIO_NODES"]
+__all__ = ["DEFAULT_RATIO_NODES", "VariatorEfficiency", "variator_efficiency"]
 
 #: Ratio nodes used for the curves of the physics core (uniform in the ratio). [-]
 DEFAULT_RATIO_NODES = 31
@@ -78,7 +78,9 @@ class VariatorEfficiency:
             raise InputError("ratio", ratio.tolist(), "strictly increasing ratio nodes")
         for field, arr in (("forward", forward), ("reverse", reverse)):
             if arr.shape != ratio.shape:
-                raise InputError(field, f"{arr.size} values", f"one efficiency per ratio node ({ratio.size})")
+                raise InputError(
+                    field, f"{arr.size} values", f"one efficiency per ratio node ({ratio.size})"
+                )
             check_in_range(f"{field} efficiency", arr, 0.0, 1.0, low_open=True)
         if self.torque_capacity != math.inf:  # unlimited is allowed; otherwise finite and > 0
             check_positive("variator_torque_capacity", self.torque_capacity)
@@ -144,7 +146,7 @@ class VariatorEfficiency:
         )
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _cached_from_variator(variator, n_ratios: int) -> VariatorEfficiency:
     from toroidal.variator.curves import optimal_efficiency
 
@@ -156,7 +158,11 @@ def _cached_from_variator(variator, n_ratios: int) -> VariatorEfficiency:
     reverse = optimal_efficiency(variator, ratios, reverse=True)
     for curve in (forward, reverse):
         if not np.allclose(curve.geometric_ratio, ratios, rtol=1e-12, atol=0.0):
-            raise InputError("optimal_efficiency geometric_ratio", curve.geometric_ratio.tolist(), f"the requested nodes {ratios.tolist()}")
+            raise InputError(
+                "optimal_efficiency geometric_ratio",
+                curve.geometric_ratio.tolist(),
+                f"the requested nodes {ratios.tolist()}",
+            )
     return VariatorEfficiency(
         name=variator.name,
         ratio=ratios,

@@ -14,7 +14,7 @@ import numpy as np
 
 from toroidal.errors import InputError, check_non_negative, check_positive
 
-__all__ = ["Flywheel", "RAD_S_PER_RPM", "ARTICLE_FLYWHEEL"]
+__all__ = ["ARTICLE_FLYWHEEL", "RAD_S_PER_RPM", "Flywheel"]
 
 #: One revolution per minute in rad/s.
 RAD_S_PER_RPM = 2.0 * math.pi / 60.0
@@ -50,7 +50,9 @@ class Flywheel:
         check_positive("max_speed", self.max_speed)
         check_non_negative("spin_loss_at_max_speed", self.spin_loss_at_max_speed)
         if not self.min_speed < self.max_speed:
-            raise InputError("min_speed", self.min_speed, f"a speed < max_speed ({self.max_speed:g} rad/s)")
+            raise InputError(
+                "min_speed", self.min_speed, f"a speed < max_speed ({self.max_speed:g} rad/s)"
+            )
 
     def energy(self, speed):
         """Kinetic energy :math:`\\tfrac12 J_f \\omega^2`. [J]"""
@@ -77,7 +79,9 @@ class Flywheel:
 
     def spin_loss(self, speed):
         """Spin-down loss power :math:`P_0 (\\omega/\\omega_{max})^2`. [W]"""
-        return self.spin_loss_at_max_speed * np.square(np.asarray(speed, dtype=float) / self.max_speed)
+        return self.spin_loss_at_max_speed * np.square(
+            np.asarray(speed, dtype=float) / self.max_speed
+        )
 
     @property
     def spin_loss_rate(self) -> float:

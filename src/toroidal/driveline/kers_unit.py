@@ -34,8 +34,12 @@ class KersUnit:
     clutch: Clutch = field(default_factory=Clutch)
 
     def __post_init__(self):
-        for name, kind in (("variator", VariatorEfficiency), ("flywheel", Flywheel),
-                           ("final_multiplier", FinalMultiplier), ("clutch", Clutch)):
+        for name, kind in (
+            ("variator", VariatorEfficiency),
+            ("flywheel", Flywheel),
+            ("final_multiplier", FinalMultiplier),
+            ("clutch", Clutch),
+        ):
             if not isinstance(getattr(self, name), kind):
                 raise InputError(name, getattr(self, name), f"a {kind.__name__}")
 
@@ -46,4 +50,6 @@ class KersUnit:
 
     def with_final_multiplier_ratio(self, ratio: float) -> KersUnit:
         """A copy with another final multiplier ratio :math:`\\tau_{FM}`."""
-        return dataclasses.replace(self, final_multiplier=dataclasses.replace(self.final_multiplier, ratio=ratio))
+        return dataclasses.replace(
+            self, final_multiplier=dataclasses.replace(self.final_multiplier, ratio=ratio)
+        )

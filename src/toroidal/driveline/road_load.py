@@ -21,9 +21,9 @@ import numpy as np
 
 __all__ = [
     "interval_kinematics",
-    "tractive_force",
-    "propshaft_speed",
     "propshaft_demand_torque",
+    "propshaft_speed",
+    "tractive_force",
 ]
 
 
@@ -48,7 +48,9 @@ def interval_kinematics(time, speed):
     return time_step, 0.5 * (speed[1:] + speed[:-1]), np.diff(speed) / time_step
 
 
-def tractive_force(mass, drag_area, rolling_coefficient, air_density, gravity, mean_speed, acceleration, grade=0.0):
+def tractive_force(
+    mass, drag_area, rolling_coefficient, air_density, gravity, mean_speed, acceleration, grade=0.0
+):
     """Force the wheels must exert on the road, MODEL.md eq. of section 4.2.
 
     Parameters

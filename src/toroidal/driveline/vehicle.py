@@ -14,7 +14,7 @@ from toroidal.cycles.cycle import DriveCycle
 from toroidal.driveline import road_load as kernels
 from toroidal.errors import check_choice, check_in_range, check_non_negative, check_positive
 
-__all__ = ["Vehicle", "CITY_CAR", "VEHICLES", "get_vehicle", "RoadLoad", "compute_road_load"]
+__all__ = ["CITY_CAR", "VEHICLES", "RoadLoad", "Vehicle", "compute_road_load", "get_vehicle"]
 
 
 @dataclass(frozen=True)
@@ -62,15 +62,23 @@ class Vehicle:
         check_non_negative("rolling_coefficient", self.rolling_coefficient)
         check_positive("wheel_radius", self.wheel_radius)
         check_positive("final_drive_ratio", self.final_drive_ratio)
-        check_in_range("final_drive_efficiency", self.final_drive_efficiency, 0.0, 1.0, low_open=True)
+        check_in_range(
+            "final_drive_efficiency", self.final_drive_efficiency, 0.0, 1.0, low_open=True
+        )
         check_non_negative("air_density", self.air_density)
         check_positive("gravity", self.gravity)
 
     def tractive_force(self, mean_speed, acceleration, grade=0.0):
         """Wheel force :math:`F_w` for interval mean speeds and accelerations. [N]"""
         return kernels.tractive_force(
-            self.mass, self.drag_area, self.rolling_coefficient, self.air_density, self.gravity,
-            mean_speed, acceleration, grade,
+            self.mass,
+            self.drag_area,
+            self.rolling_coefficient,
+            self.air_density,
+            self.gravity,
+            mean_speed,
+            acceleration,
+            grade,
         )
 
     def propshaft_speed(self, mean_speed):
@@ -80,7 +88,9 @@ class Vehicle:
     def propshaft_demand_torque(self, wheel_force):
         """:math:`T_2^{nec}` from the wheel force. [N m]"""
         return kernels.propshaft_demand_torque(
-            np.asarray(wheel_force, dtype=float) * self.wheel_radius, self.final_drive_ratio, self.final_drive_efficiency
+            np.asarray(wheel_force, dtype=float) * self.wheel_radius,
+            self.final_drive_ratio,
+            self.final_drive_efficiency,
         )
 
 

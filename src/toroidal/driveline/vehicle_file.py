@@ -47,7 +47,7 @@ from toroidal.driveline.kers_unit import KersUnit
 from toroidal.driveline.vehicle import CITY_CAR, Vehicle
 from toroidal.errors import InputError
 
-__all__ = ["DrivelineSetup", "load_driveline_toml", "default_setup"]
+__all__ = ["DrivelineSetup", "default_setup", "load_driveline_toml"]
 
 # key in the file -> (field of the component, factor to SI); None factor = string
 _VEHICLE_REQUIRED = {
@@ -71,7 +71,11 @@ _FLYWHEEL = {
     "spin_loss_at_max_speed_w": ("spin_loss_at_max_speed", 1.0),
     "source": ("source", None),
 }
-_FINAL_MULTIPLIER = {"efficiency": ("efficiency", 1.0), "ratio": ("ratio", 1.0), "source": ("source", None)}
+_FINAL_MULTIPLIER = {
+    "efficiency": ("efficiency", 1.0),
+    "ratio": ("ratio", 1.0),
+    "source": ("source", None),
+}
 _CLUTCH = {"torque_capacity_n_m": ("torque_capacity", 1.0), "source": ("source", None)}
 _TABLES = ("vehicle", "flywheel", "final_multiplier", "clutch")
 
@@ -98,7 +102,12 @@ class DrivelineSetup:
 
     def kers_unit(self, variator: VariatorEfficiency) -> KersUnit:
         """The KERS with this hardware and ``variator``."""
-        return KersUnit(variator=variator, flywheel=self.flywheel, final_multiplier=self.final_multiplier, clutch=self.clutch)
+        return KersUnit(
+            variator=variator,
+            flywheel=self.flywheel,
+            final_multiplier=self.final_multiplier,
+            clutch=self.clutch,
+        )
 
 
 def default_setup() -> DrivelineSetup:
@@ -123,13 +132,15 @@ def _fields(table: str, data: dict, required: dict, optional: dict) -> dict:
     if not isinstance(data, dict):
         raise InputError(f"[{table}]", data, "a TOML table")
     allowed = {**required, **optional}
-    for key in data:
+    for key, value in data.items():
         if key not in allowed:
-            raise InputError(f"[{table}] {key}", data[key], "one of the keys " + ", ".join(allowed))
+            raise InputError(f"[{table}] {key}", value, "one of the keys " + ", ".join(allowed))
     for key in required:
         if key not in data:
             raise InputError(f"[{table}] {key}", "missing", "a required key")
-    return {allowed[key][0]: _convert(table, key, value, allowed[key][1]) for key, value in data.items()}
+    return {
+        allowed[key][0]: _convert(table, key, value, allowed[key][1]) for key, value in data.items()
+    }
 
 
 def load_driveline_toml(path: str | os.PathLike) -> DrivelineSetup:
@@ -147,14 +158,18 @@ def load_driveline_toml(path: str | os.PathLike) -> DrivelineSetup:
         data = tomllib.load(stream)
     for table in data:
         if table not in _TABLES:
-            raise InputError(f"[{table}]", "table", "one of the tables " + ", ".join(f"[{t}]" for t in _TABLES))
+            raise InputError(
+                f"[{table}]", "table", "one of the tables " + ", ".join(f"[{t}]" for t in _TABLES)
+            )
     if "vehicle" not in data:
         raise InputError("[vehicle]", "missing", "a required table")
     vehicle_fields = _fields("vehicle", data["vehicle"], _VEHICLE_REQUIRED, _VEHICLE_OPTIONAL)
     vehicle_fields.setdefault("name", path.stem)
     vehicle_fields.setdefault("source", str(path))
     flywheel = Flywheel(**_fields("flywheel", data.get("flywheel", {}), {}, _FLYWHEEL))
-    multiplier_fields = _fields("final_multiplier", data.get("final_multiplier", {}), {}, _FINAL_MULTIPLIER)
+    multiplier_fields = _fields(
+        "final_multiplier", data.get("final_multiplier", {}), {}, _FINAL_MULTIPLIER
+    )
     return DrivelineSetup(
         vehicle=Vehicle(**vehicle_fields),
         flywheel=flywheel,

@@ -6,14 +6,14 @@ from toroidal.kers.strategy import ControlStrategy, GreedyChargeSustaining, Kers
 
 __all__ = [
     "ControlStrategy",
+    "EnergyAudit",
     "GreedyChargeSustaining",
     "KersCommand",
-    "StepLimits",
-    "KersProblem",
-    "simulate_kers",
-    "PeriodicConvergenceWarning",
-    "KersResult",
     "KersEnergies",
     "KersHistory",
-    "EnergyAudit",
+    "KersProblem",
+    "KersResult",
+    "PeriodicConvergenceWarning",
+    "StepLimits",
+    "simulate_kers",
 ]

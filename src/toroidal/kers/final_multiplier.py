@@ -17,7 +17,13 @@ from toroidal.errors import InputError, check_positive
 from toroidal.kers.results import KersResult
 from toroidal.kers.simulate import KersProblem
 
-__all__ = ["FinalMultiplierOptimum", "optimise_final_multiplier", "RATIO_BOUNDS", "GRID_STEP", "RATIO_XTOL"]
+__all__ = [
+    "GRID_STEP",
+    "RATIO_BOUNDS",
+    "RATIO_XTOL",
+    "FinalMultiplierOptimum",
+    "optimise_final_multiplier",
+]
 
 #: Search interval of MODEL.md 4.5 item 5. [-]
 RATIO_BOUNDS = (4.0, 60.0)
@@ -53,8 +59,13 @@ class FinalMultiplierOptimum:
     result: KersResult
 
 
-def optimise_final_multiplier(problem: KersProblem, *, bounds: tuple[float, float] = RATIO_BOUNDS,
-                              grid_step: float = GRID_STEP, xtol: float = RATIO_XTOL) -> FinalMultiplierOptimum:
+def optimise_final_multiplier(
+    problem: KersProblem,
+    *,
+    bounds: tuple[float, float] = RATIO_BOUNDS,
+    grid_step: float = GRID_STEP,
+    xtol: float = RATIO_XTOL,
+) -> FinalMultiplierOptimum:
     """Maximise the KERS boost over :math:`\\tau_{FM}`.
 
     Parameters
@@ -89,8 +100,12 @@ def optimise_final_multiplier(problem: KersProblem, *, bounds: tuple[float, floa
     lo = float(grid[max(best - 1, 0)])
     hi = float(grid[min(best + 1, grid.size - 1)])
     if hi > lo:
-        refined = minimize_scalar(lambda x: -problem.kers_boost(x), bounds=(lo, hi), method="bounded",
-                                  options={"xatol": xtol})
+        refined = minimize_scalar(
+            lambda x: -problem.kers_boost(x),
+            bounds=(lo, hi),
+            method="bounded",
+            options={"xatol": xtol},
+        )
         n_eval += int(refined.nfev)
         if -refined.fun > best_boost:
             best_ratio, best_boost = float(refined.x), float(-refined.fun)

@@ -9,7 +9,7 @@ import numpy as np
 
 from toroidal.kers.stepper import MODE_NAMES
 
-__all__ = ["KersEnergies", "EnergyAudit", "KersHistory", "KersResult"]
+__all__ = ["EnergyAudit", "KersEnergies", "KersHistory", "KersResult"]
 
 
 @dataclass(frozen=True)
@@ -51,7 +51,12 @@ class KersEnergies:
     @property
     def kers_losses(self) -> float:
         """Sum of the KERS chain losses. [J]"""
-        return self.variator_loss + self.final_multiplier_loss + self.clutch_slip_loss + self.flywheel_loss
+        return (
+            self.variator_loss
+            + self.final_multiplier_loss
+            + self.clutch_slip_loss
+            + self.flywheel_loss
+        )
 
     def as_dict(self) -> dict[str, float]:
         """Plain ``{name: joules}`` (snake_case keys)."""

@@ -23,7 +23,13 @@ from toroidal.kers import stepper
 from toroidal.kers.results import EnergyAudit, KersEnergies, KersHistory, KersResult
 from toroidal.kers.strategy import GreedyChargeSustaining, StepLimits
 
-__all__ = ["KersProblem", "simulate_kers", "SPEED_TOLERANCE", "MAX_PERIODS", "PeriodicConvergenceWarning"]
+__all__ = [
+    "MAX_PERIODS",
+    "SPEED_TOLERANCE",
+    "KersProblem",
+    "PeriodicConvergenceWarning",
+    "simulate_kers",
+]
 
 #: Periodic steady state reached when a period's end and start flywheel speeds differ by less (MODEL.md 4.5). [rad/s]
 SPEED_TOLERANCE = 1e-3
@@ -63,7 +69,15 @@ class KersProblem:
         the reference loop.
     """
 
-    def __init__(self, vehicle: Vehicle, kers: KersUnit, cycle: DriveCycle, *, strategy=None, backend: str | None = None):
+    def __init__(
+        self,
+        vehicle: Vehicle,
+        kers: KersUnit,
+        cycle: DriveCycle,
+        *,
+        strategy=None,
+        backend: str | None = None,
+    ):
         if not isinstance(vehicle, Vehicle):
             raise InputError("vehicle", vehicle, "a Vehicle")
         if not isinstance(kers, KersUnit):
@@ -75,7 +89,9 @@ class KersProblem:
         self.cycle = cycle
         self.strategy = GreedyChargeSustaining() if strategy is None else strategy
         if not callable(getattr(self.strategy, "command", None)):
-            raise InputError("strategy", self.strategy, "an object with a command() method (ControlStrategy)")
+            raise InputError(
+                "strategy", self.strategy, "an object with a command() method (ControlStrategy)"
+            )
         backend = stepper.default_backend() if backend is None else backend
         check_choice("backend", backend, stepper.BACKENDS + ("reference",))
         if backend == "numba" and not stepper.numba_available():
@@ -93,12 +109,30 @@ class KersProblem:
 
         flywheel, variator = kers.flywheel, kers.variator
         s_min, s_max = variator.ratio_range
-        as_input = (lambda a: np.ascontiguousarray(a, dtype=np.float64)) if backend == "numba" else (lambda a: np.asarray(a, dtype=float).tolist())
-        self._steps = (as_input(rl.time_step), as_input(rl.propshaft_speed), as_input(rl.propshaft_torque))
-        self._curve = (as_input(variator.ratio), as_input(variator.forward), as_input(variator.reverse),
-                       _uniform_inverse_step(variator.ratio))
-        self._flywheel = (2.0 / flywheel.inertia, flywheel.min_speed, flywheel.max_speed,
-                          flywheel.min_energy, flywheel.max_energy, flywheel.spin_loss_rate)
+        as_input = (
+            (lambda a: np.ascontiguousarray(a, dtype=np.float64))
+            if backend == "numba"
+            else (lambda a: np.asarray(a, dtype=float).tolist())
+        )
+        self._steps = (
+            as_input(rl.time_step),
+            as_input(rl.propshaft_speed),
+            as_input(rl.propshaft_torque),
+        )
+        self._curve = (
+            as_input(variator.ratio),
+            as_input(variator.forward),
+            as_input(variator.reverse),
+            _uniform_inverse_step(variator.ratio),
+        )
+        self._flywheel = (
+            2.0 / flywheel.inertia,
+            flywheel.min_speed,
+            flywheel.max_speed,
+            flywheel.min_energy,
+            flywheel.max_energy,
+            flywheel.spin_loss_rate,
+        )
         self._ratio_range = (float(s_min), float(s_max))
         self._n = len(rl.time_step)
 
@@ -113,14 +147,52 @@ class KersProblem:
         if self.backend == "reference":
             limits = StepLimits(w_min, w_max, s_min, s_max, tfm)
             return stepper.strategy_period(
-                self.strategy, limits, dt, w2, demand, energy, two_over_j, e_min, e_max, loss_rate,
-                tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity, *outs,
+                self.strategy,
+                limits,
+                dt,
+                w2,
+                demand,
+                energy,
+                two_over_j,
+                e_min,
+                e_max,
+                loss_rate,
+                tfm,
+                eta_fm,
+                s_min,
+                s_max,
+                nodes,
+                fwd,
+                rev,
+                inv_step,
+                capacity,
+                *outs,
             )
         recovery_fraction, boost_fraction = self.strategy.kernel_parameters()
         greedy = stepper.get_kernels(self.backend)[1]
         return greedy(
-            dt, w2, demand, energy, two_over_j, w_min, w_max, e_min, e_max, loss_rate, tfm, eta_fm,
-            s_min, s_max, nodes, fwd, rev, inv_step, capacity, float(recovery_fraction), float(boost_fraction), *outs,
+            dt,
+            w2,
+            demand,
+            energy,
+            two_over_j,
+            w_min,
+            w_max,
+            e_min,
+            e_max,
+            loss_rate,
+            tfm,
+            eta_fm,
+            s_min,
+            s_max,
+            nodes,
+            fwd,
+            rev,
+            inv_step,
+            capacity,
+            float(recovery_fraction),
+            float(boost_fraction),
+            *outs,
         )
 
     def _outputs(self):
@@ -144,14 +216,24 @@ class KersProblem:
         return start, raw, outs, max_periods, False
 
     # -- public -------------------------------------------------------------------------
-    def kers_boost(self, final_multiplier_ratio: float, *, speed_tolerance: float = SPEED_TOLERANCE,
-                   max_periods: int = MAX_PERIODS) -> float:
+    def kers_boost(
+        self,
+        final_multiplier_ratio: float,
+        *,
+        speed_tolerance: float = SPEED_TOLERANCE,
+        max_periods: int = MAX_PERIODS,
+    ) -> float:
         """Only the KERS boost (eq. 17) for a final multiplier ratio; no result object. [-]"""
         _, raw, _, _, _ = self._steady_state(final_multiplier_ratio, speed_tolerance, max_periods)
         return raw[2] / self.traction_demand if self.traction_demand > 0 else 0.0
 
-    def run(self, final_multiplier_ratio: float | None = None, *, speed_tolerance: float = SPEED_TOLERANCE,
-            max_periods: int = MAX_PERIODS) -> KersResult:
+    def run(
+        self,
+        final_multiplier_ratio: float | None = None,
+        *,
+        speed_tolerance: float = SPEED_TOLERANCE,
+        max_periods: int = MAX_PERIODS,
+    ) -> KersResult:
         """Simulate to the periodic steady state.
 
         Parameters
@@ -167,11 +249,17 @@ class KersProblem:
         -------
         KersResult
         """
-        tfm = float(self.kers.final_multiplier.ratio if final_multiplier_ratio is None else final_multiplier_ratio)
+        tfm = float(
+            self.kers.final_multiplier.ratio
+            if final_multiplier_ratio is None
+            else final_multiplier_ratio
+        )
         check_positive("speed_tolerance", speed_tolerance)
         if int(max_periods) < 1:
             raise InputError("max_periods", max_periods, "an integer >= 1")
-        start, raw, outs, periods, converged = self._steady_state(tfm, speed_tolerance, int(max_periods))
+        start, raw, outs, periods, converged = self._steady_state(
+            tfm, speed_tolerance, int(max_periods)
+        )
         if not converged:
             warnings.warn(
                 f"flywheel state not periodic after {periods} repetitions of {self.cycle.name!r}; "
@@ -225,9 +313,17 @@ class KersProblem:
         )
 
 
-def simulate_kers(vehicle: Vehicle, kers: KersUnit, cycle: DriveCycle, *, strategy=None,
-                  final_multiplier_ratio: float | None = None, speed_tolerance: float = SPEED_TOLERANCE,
-                  max_periods: int = MAX_PERIODS, backend: str | None = None) -> KersResult:
+def simulate_kers(
+    vehicle: Vehicle,
+    kers: KersUnit,
+    cycle: DriveCycle,
+    *,
+    strategy=None,
+    final_multiplier_ratio: float | None = None,
+    speed_tolerance: float = SPEED_TOLERANCE,
+    max_periods: int = MAX_PERIODS,
+    backend: str | None = None,
+) -> KersResult:
     """Simulate a vehicle with a KERS on a cycle, in the periodic steady state.
 
     Parameters
@@ -251,4 +347,6 @@ def simulate_kers(vehicle: Vehicle, kers: KersUnit, cycle: DriveCycle, *, strate
     KersResult
     """
     problem = KersProblem(vehicle, kers, cycle, strategy=strategy, backend=backend)
-    return problem.run(final_multiplier_ratio, speed_tolerance=speed_tolerance, max_periods=max_periods)
+    return problem.run(
+        final_multiplier_ratio, speed_tolerance=speed_tolerance, max_periods=max_periods
+    )

@@ -25,7 +25,7 @@ from __future__ import annotations
 import functools
 import math
 
-__all__ = ["IDLE", "RECOVER", "BOOST", "BACKENDS", "default_backend", "get_kernels", "MODE_NAMES"]
+__all__ = ["BACKENDS", "BOOST", "IDLE", "MODE_NAMES", "RECOVER", "default_backend", "get_kernels"]
 
 #: Step modes recorded in the history.
 IDLE, RECOVER, BOOST = 0, 1, 2
@@ -47,8 +47,7 @@ def _interp(x, nodes, values, inv_step):
         return values[n - 1]
     if inv_step > 0.0:
         i = int((x - nodes[0]) * inv_step)
-        if i > n - 2:
-            i = n - 2
+        i = min(i, n - 2)
         if x < nodes[i]:  # guard against rounding of the uniform index
             i -= 1
         elif x >= nodes[i + 1]:
@@ -70,17 +69,35 @@ def _make(jit):
     """Build the step kernels with ``jit`` (identity for the Python reference)."""
     interp = jit(_interp)
 
-    def exchange(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_max, loss_rate,
-                 tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity):
+    def exchange(
+        torque_req,
+        ratio_req,
+        demand,
+        w2,
+        dt,
+        energy,
+        two_over_j,
+        e_min,
+        e_max,
+        loss_rate,
+        tfm,
+        eta_fm,
+        s_min,
+        s_max,
+        nodes,
+        fwd,
+        rev,
+        inv_step,
+        capacity,
+    ):
         """One step of physics for a requested torque and ratio.
 
         Returns (torque, ratio, mode, new_energy, recovered, delivered, variator_loss,
         multiplier_loss, slip_loss, flywheel_loss), energies in J.
         """
         loss = loss_rate * energy * dt
-        if loss > energy:
-            loss = energy
-        if w2 > 0.0 and torque_req != 0.0 and ratio_req == ratio_req:
+        loss = min(loss, energy)
+        if w2 > 0.0 and torque_req != 0.0 and not math.isnan(ratio_req):
             wf = math.sqrt(two_over_j * energy)
             s = min(max(ratio_req, s_min), s_max)
             wa = wf / (tfm * s)
@@ -98,7 +115,18 @@ def _make(jit):
                     e_a = tm * wa * dt
                     e_b = e_a * nu
                     e_f = e_b * eta_fm
-                    return (-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f, e_prop - e_a, loss)
+                    return (
+                        -tm,
+                        s,
+                        RECOVER,
+                        energy + e_f - loss,
+                        e_prop,
+                        0.0,
+                        e_a - e_b,
+                        e_b - e_f,
+                        e_prop - e_a,
+                        loss,
+                    )
             elif torque_req > 0.0 and demand > 0.0 and wa >= w2:
                 tm = min(torque_req, demand, capacity)
                 nu = interp(s, nodes, rev, inv_step)
@@ -111,14 +139,49 @@ def _make(jit):
                     e_a = tm * wa * dt
                     e_b = e_a / nu
                     e_f = e_b / eta_fm
-                    return (tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b, e_a - e_prop, loss)
+                    return (
+                        tm,
+                        s,
+                        BOOST,
+                        energy - e_f - loss,
+                        0.0,
+                        e_prop,
+                        e_b - e_a,
+                        e_f - e_b,
+                        e_a - e_prop,
+                        loss,
+                    )
         return (0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss)
 
     exchange = jit(exchange)
 
-    def greedy_period(time_step, propshaft_speed, demand_torque, energy, two_over_j, w_min, w_max,
-                      e_min, e_max, loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step,
-                      capacity, recovery_fraction, boost_fraction, out_torque, out_ratio, out_mode, out_energy):
+    def greedy_period(
+        time_step,
+        propshaft_speed,
+        demand_torque,
+        energy,
+        two_over_j,
+        w_min,
+        w_max,
+        e_min,
+        e_max,
+        loss_rate,
+        tfm,
+        eta_fm,
+        s_min,
+        s_max,
+        nodes,
+        fwd,
+        rev,
+        inv_step,
+        capacity,
+        recovery_fraction,
+        boost_fraction,
+        out_torque,
+        out_ratio,
+        out_mode,
+        out_energy,
+    ):
         """One period under :class:`GreedyChargeSustaining`; fills the ``out_*`` sequences.
 
         Returns (final_energy, recovered, delivered, variator_loss, multiplier_loss,
@@ -144,16 +207,34 @@ def _make(jit):
                     ratio_req = min(required, s_max)
             if torque_req == 0.0:
                 loss = loss_rate * energy * dt
-                if loss > energy:
-                    loss = energy
+                loss = min(loss, energy)
                 energy -= loss
                 fw_loss += loss
                 out_torque[k] = 0.0
                 out_ratio[k] = math.nan
                 out_mode[k] = IDLE
                 continue
-            r = exchange(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_max, loss_rate,
-                         tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity)
+            r = exchange(
+                torque_req,
+                ratio_req,
+                demand,
+                w2,
+                dt,
+                energy,
+                two_over_j,
+                e_min,
+                e_max,
+                loss_rate,
+                tfm,
+                eta_fm,
+                s_min,
+                s_max,
+                nodes,
+                fwd,
+                rev,
+                inv_step,
+                capacity,
+            )
             out_torque[k] = r[0]
             out_ratio[k] = r[1]
             out_mode[k] = r[2]
@@ -173,7 +254,7 @@ def _identity(function):
     return function
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def get_kernels(backend: str):
     """``(exchange, greedy_period)`` for a backend, ``"python"`` or ``"numba"``."""
     if backend == "numba":
@@ -183,7 +264,7 @@ def get_kernels(backend: str):
     return _make(_identity)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def numba_available() -> bool:
     """Whether :mod:`numba` can be imported."""
     try:
@@ -198,9 +279,31 @@ def default_backend() -> str:
     return "numba" if numba_available() else "python"
 
 
-def strategy_period(strategy, limits, time_step, propshaft_speed, demand_torque, energy, two_over_j,
-                    e_min, e_max, loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step,
-                    capacity, out_torque, out_ratio, out_mode, out_energy):
+def strategy_period(
+    strategy,
+    limits,
+    time_step,
+    propshaft_speed,
+    demand_torque,
+    energy,
+    two_over_j,
+    e_min,
+    e_max,
+    loss_rate,
+    tfm,
+    eta_fm,
+    s_min,
+    s_max,
+    nodes,
+    fwd,
+    rev,
+    inv_step,
+    capacity,
+    out_torque,
+    out_ratio,
+    out_mode,
+    out_energy,
+):
     """One period under any :class:`~toroidal.kers.strategy.ControlStrategy` (pure Python).
 
     Same physics and return value as the greedy kernel; the strategy is asked once per
@@ -217,8 +320,27 @@ def strategy_period(strategy, limits, time_step, propshaft_speed, demand_torque,
             torque_req, ratio_req = float(command[0]), float(command[1])
         else:
             torque_req, ratio_req = 0.0, math.nan
-        r = exchange(torque_req, ratio_req, demand, w2, time_step[k], energy, two_over_j, e_min, e_max,
-                     loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity)
+        r = exchange(
+            torque_req,
+            ratio_req,
+            demand,
+            w2,
+            time_step[k],
+            energy,
+            two_over_j,
+            e_min,
+            e_max,
+            loss_rate,
+            tfm,
+            eta_fm,
+            s_min,
+            s_max,
+            nodes,
+            fwd,
+            rev,
+            inv_step,
+            capacity,
+        )
         out_torque[k] = r[0]
         out_ratio[k] = r[1]
         out_mode[k] = r[2]

@@ -18,7 +18,7 @@ from typing import NamedTuple, Protocol, runtime_checkable
 
 from toroidal.errors import check_in_range
 
-__all__ = ["StepLimits", "KersCommand", "ControlStrategy", "GreedyChargeSustaining"]
+__all__ = ["ControlStrategy", "GreedyChargeSustaining", "KersCommand", "StepLimits"]
 
 
 class StepLimits(NamedTuple):
@@ -50,7 +50,13 @@ IDLE = KersCommand(0.0, math.nan)
 class ControlStrategy(Protocol):
     """The interface of a KERS control strategy."""
 
-    def command(self, demand_torque: float, propshaft_speed: float, flywheel_speed: float, limits: StepLimits) -> KersCommand:
+    def command(
+        self,
+        demand_torque: float,
+        propshaft_speed: float,
+        flywheel_speed: float,
+        limits: StepLimits,
+    ) -> KersCommand:
         """Decide one step.
 
         Parameters
@@ -105,10 +111,14 @@ class GreedyChargeSustaining:
         required_ratio = flywheel_speed / (limits.final_multiplier_ratio * propshaft_speed)
         if demand_torque < 0.0:
             if flywheel_speed < limits.max_flywheel_speed and required_ratio <= limits.max_ratio:
-                return KersCommand(demand_torque * self.recovery_fraction, max(required_ratio, limits.min_ratio))
+                return KersCommand(
+                    demand_torque * self.recovery_fraction, max(required_ratio, limits.min_ratio)
+                )
         elif demand_torque > 0.0:
             if flywheel_speed > limits.min_flywheel_speed and required_ratio >= limits.min_ratio:
-                return KersCommand(demand_torque * self.boost_fraction, min(required_ratio, limits.max_ratio))
+                return KersCommand(
+                    demand_torque * self.boost_fraction, min(required_ratio, limits.max_ratio)
+                )
         return IDLE
 
     def kernel_parameters(self) -> tuple[float, float]:
