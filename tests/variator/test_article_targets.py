@@ -19,31 +19,20 @@ def curves():
     return {(v.name, s): traction_curve(v, s, points=CURVE_POINTS) for v in (DFTV, SHTV, SFTV) for s in (0.5, 0.7, 1.0, 1.5, 2.0)}
 
 
-def _linear_slope(curve):
-    """Slope of t_out vs Cr on the lower branch (t_out in 20-40 % of saturation)."""
-    t, cr = curve.output_torque_coefficient, curve.creep_total
-    ts = curve.saturation_output_torque_coefficient
-    m = (t > 0.2 * ts) & (t < 0.4 * ts)
-    return np.polyfit(cr[m], t[m], 1)
-
-
 def test_item1_dftv_zero_spin_and_vertical_traction_curve(curves):
     # spin vanishes with the creep at s = 1 (sigma = O(Cr)); t_out reaches 85 % of saturation
     # at a creep below 1e-3, where the spinning ratios need more than 1e-2: "almost vertical".
     op = solve_operating_point(DFTV, 1.0, np.array([0.02, 0.05, 0.08]))
     assert np.all(np.abs(op.spin_in) < 1e-3) and np.all(np.abs(op.spin_out) < 1e-3)
-    c = curves[("dftv", 1.0)]
-    cr_85 = np.interp(0.85 * c.saturation_output_torque_coefficient, c.output_torque_coefficient, c.creep_total)
-    assert cr_85 < 1e-3
+    assert curves[("dftv", 1.0)].creep_at_fraction(0.85) < 1e-3
     for s in (0.5, 2.0):
-        other = curves[("dftv", s)]
-        assert np.interp(0.85 * other.saturation_output_torque_coefficient, other.output_torque_coefficient, other.creep_total) > 1e-2
+        assert curves[("dftv", s)].creep_at_fraction(0.85) > 1e-2
 
 
 @pytest.mark.parametrize("ratio", [0.5, 2.0])
 def test_item2_dftv_linear_branch_knee_and_saturation(curves, ratio):
     c = curves[("dftv", ratio)]
-    slope, intercept = _linear_slope(c)
+    slope, intercept = c.linear_fit()
     t, cr = c.output_torque_coefficient, c.creep_total
     ts = c.saturation_output_torque_coefficient
     # (t_out)max ~ 0.095: the article rounds to 2 digits -> +-0.005
@@ -53,9 +42,10 @@ def test_item2_dftv_linear_branch_knee_and_saturation(curves, ratio):
     m = t < 0.4 * ts
     assert np.max(np.abs(t[m] - (slope * cr[m] + intercept))) < 0.02 * ts
     # end of the linear branch (5 % departure from it) at Cr ~ 0.02; MODEL.md §5 item 8 accepts +-50 %
-    above = (t < 0.95 * (slope * cr + intercept)) & (t > 0.4 * ts)
-    cr_end = cr[np.flatnonzero(above)[0]]
+    cr_end = c.linear_branch_end(0.05)
     assert 0.01 <= cr_end <= 0.03, f"linear branch ends at Cr = {cr_end:.4f}"
+    # an independent check of the same: the creep where the curve bends to 90 % of saturation
+    assert cr[np.argmax(t > 0.9 * ts)] > cr_end
 
 
 def test_item3_dftv_efficiency_about_098_at_unit_ratio(curves):
@@ -81,8 +71,8 @@ def test_item4_dftv_maximum_efficiency_094_095_at_extreme_ratios(curves, ratio):
 @pytest.mark.parametrize("ratio", [0.7, 1.0, 1.5])
 def test_item5_fig5_comparison(curves, ratio):
     d, h, f = (curves[(n, ratio)] for n in ("dftv", "shtv", "sftv"))
-    slopes = {n: _linear_slope(curves[(n, ratio)])[0] for n in ("dftv", "shtv", "sftv")}
-    nu_max = {n: np.nanmax(c.efficiency) for n, c in (("dftv", d), ("shtv", h), ("sftv", f))}
+    slopes = {n: curves[(n, ratio)].linear_fit()[0] for n in ("dftv", "shtv", "sftv")}
+    nu_max = {n: c.max_efficiency for n, c in (("dftv", d), ("shtv", h), ("sftv", f))}
     # SFTV clearly worst: lowest traction slope and lowest efficiency
     assert slopes["sftv"] < 0.7 * min(slopes["dftv"], slopes["shtv"])
     assert nu_max["sftv"] < min(nu_max["dftv"], nu_max["shtv"]) - 0.02

@@ -106,6 +106,40 @@ class TractionCurve:
     def to_dict(self) -> dict:
         return _plain(self)
 
+    @property
+    def max_efficiency(self) -> float:
+        """Largest efficiency along the sweep. [-]"""
+        return float(np.nanmax(self.efficiency))
+
+    def linear_fit(self, lower: float = 0.2, upper: float = 0.4) -> tuple[float, float]:
+        """Straight line (slope, intercept) through the points with ``lower < t_out/t_sat < upper``.
+
+        The slope is the traction stiffness of Figs. 4a/5a, d t_out / d Cr. [-]
+        """
+        t, cr = self.output_torque_coefficient, self.creep_total
+        ts = self.saturation_output_torque_coefficient
+        m = (t > lower * ts) & (t < upper * ts)
+        if np.count_nonzero(m) < 2:
+            raise ValueError("too few points on the lower branch; use more points")
+        slope, intercept = np.polyfit(cr[m], t[m], 1)
+        return float(slope), float(intercept)
+
+    def linear_branch_end(self, departure: float = 0.05) -> float:
+        """Total creep where the curve first falls ``departure`` below its linear branch. [-]
+
+        "The linear behaviour is observed until a creep value Cr = 0.02 is reached, where
+        the traction curve presents a typical knee" ([A] §5.1).
+        """
+        slope, intercept = self.linear_fit()
+        t, cr = self.output_torque_coefficient, self.creep_total
+        below = (t < (1.0 - departure) * (slope * cr + intercept)) & (t > 0.4 * self.saturation_output_torque_coefficient)
+        hits = np.flatnonzero(below)
+        return float(cr[hits[0]]) if hits.size else float("nan")
+
+    def creep_at_fraction(self, fraction: float) -> float:
+        """Total creep at which t_out reaches ``fraction`` of its saturation value. [-]"""
+        return float(np.interp(fraction * self.saturation_output_torque_coefficient, self.output_torque_coefficient, self.creep_total))
+
 
 @dataclass(frozen=True)
 class OptimalEfficiencyCurve:
