@@ -12,8 +12,6 @@ from toroidal.driveline import CITY_CAR, KersUnit, variator_efficiency
 from toroidal.kers import KersProblem
 from toroidal.kers.final_multiplier import optimise_final_multiplier
 
-pytest.importorskip("toroidal.variator.curves")
-
 CYCLES = ("ftp75", "ftp_mixed")
 VARIATORS = ("dftv", "shtv", "sftv")
 # Article section 5.3, in per cent.
