@@ -95,3 +95,28 @@ def test_curve_arguments():
         traction_curve(DFTV, 1.0, points=1)
     with pytest.raises(InputError, match="geometric_ratio"):
         optimal_efficiency(DFTV, [0.5, 3.0])
+
+
+def test_a_failed_solve_is_visible(monkeypatch):
+    """Non-convergence gives converged=False, NaN results and a RuntimeWarning (STYLE.md P9)."""
+    import toroidal.variator.performance as perf
+    from toroidal.solvers.roots import RootResult
+
+    real = perf.find_roots
+    calls = []
+
+    def flaky(*args, **kwargs):
+        res = real(*args, **kwargs)
+        calls.append(1)
+        if len(calls) == 1:  # the input-creep solve: fail its first element
+            conv = res.converged.copy()
+            conv[0] = False
+            return RootResult(res.x, conv, res.iterations, res.function_evaluations)
+        return res
+
+    monkeypatch.setattr(perf, "find_roots", flaky)
+    with pytest.warns(RuntimeWarning, match="did not converge"):
+        op = solve_operating_point(SHTV, [0.8, 1.2], 0.05)
+    assert op.converged.tolist() == [False, True]
+    assert op.gross_slip.tolist() == [False, False]
+    assert math.isnan(op.efficiency[0]) and math.isnan(op.creep_out[0]) and np.isfinite(op.efficiency[1])

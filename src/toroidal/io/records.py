@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from toroidal.variator.performance import ContactResult, OperatingPoint
+from toroidal.variator.results import ContactResult, OperatingPoint
 
 __all__ = ["operating_point_record", "json_ready"]
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import elementwise
 
-__all__ = ["RootResult", "find_roots", "ROOT_XATOL", "ROOT_FATOL", "ROOT_MAXITER"]
+__all__ = ["RootResult", "find_roots", "find_roots_near", "ROOT_XATOL", "ROOT_FATOL", "ROOT_MAXITER"]
 
 #: Absolute tolerance on the solver variable. The variators solve in a log-creep
 #: variable (:func:`toroidal.variator.performance.creep_from_log`), where 1e-10 is a
@@ -72,3 +72,25 @@ def find_roots(residual, lower, upper, *, args=(), xatol=ROOT_XATOL, fatol=ROOT_
     )
     x = np.where(res.status == -1, np.nan, res.x)
     return RootResult(np.asarray(x), np.asarray(res.success), np.asarray(res.nit), np.asarray(res.nfev))
+
+
+def find_roots_near(residual, guess, half_width, lower, upper, *, args=(), **tolerances) -> RootResult:
+    """:func:`find_roots` on ``[guess - half_width, guess + half_width]`` first, then on
+    ``[lower, upper]`` for the elements whose root lies outside the narrow bracket.
+
+    A good guess saves the iterations spent shrinking a wide bracket; the fallback keeps
+    the result identical in kind to :func:`find_roots` on the wide bracket.
+    """
+    lower = np.asarray(lower, dtype=float)
+    upper = np.asarray(upper, dtype=float)
+    guess = np.clip(guess, lower + half_width, upper - half_width)
+    first = find_roots(residual, guess - half_width, guess + half_width, args=args, **tolerances)
+    retry = np.flatnonzero(np.isnan(first.x))
+    if retry.size == 0:
+        return first
+    again = find_roots(residual, lower[retry], upper[retry], args=tuple(np.asarray(a)[retry] for a in args), **tolerances)
+    x, conv, nit, nfev = (np.array(v) for v in (first.x, first.converged, first.iterations, first.function_evaluations))
+    x[retry], conv[retry] = again.x, again.converged
+    nit[retry] += again.iterations
+    nfev[retry] += again.function_evaluations
+    return RootResult(x, conv, nit, nfev)

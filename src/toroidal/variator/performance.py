@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -37,9 +37,10 @@ from toroidal.contact.hertz import HERTZ_METHODS, elliptical_contact, line_conta
 from toroidal.contact.quadrature import DEFAULT_DISC_ORDER, DEFAULT_LINE_ORDER, disc_quadrature, line_quadrature
 from toroidal.contact.traction import ellipse_integrals, line_traction
 from toroidal.errors import check_choice, check_finite, check_positive
-from toroidal.solvers.roots import RootResult, find_roots
+from toroidal.solvers.roots import find_roots, find_roots_near
 from toroidal.variator.components import Variator
 from toroidal.variator.geometry import contact_radius, input_spin_coefficient, output_spin_coefficient
+from toroidal.variator.results import ContactResult, OperatingPoint
 
 __all__ = [
     "ModelOptions",
@@ -112,124 +113,6 @@ class ModelOptions:
         check_choice("hertz_method", self.hertz_method, HERTZ_METHODS)
 
 
-@dataclass(frozen=True)
-class ContactResult:
-    """State of one contact of a roller set (arrays over the operating points).
-
-    Attributes
-    ----------
-    semi_axis_rolling : ndarray
-        Semi-axis (half-width for the line contact) in the rolling direction. [m]
-    semi_axis_transverse : ndarray
-        Semi-axis across the rolling direction (half the length for the line contact). [m]
-    max_pressure : ndarray
-        Peak Hertz pressure. [Pa]
-    film_thickness : ndarray
-        [m]
-    traction_coefficient : ndarray
-        :math:`\\mu`, > 0 in the driving direction. [-]
-    spin_moment_coefficient : ndarray or None
-        :math:`\\chi = M_S/(F_N r)`, sign of the spin; None for the line contact. [-]
-    lateral_force_coefficient : ndarray or None
-        :math:`F_y/F_N` (zero by symmetry; a check); None for the line contact. [-]
-    dissipation : ndarray
-        :math:`\\iint\\tau\\cdot\\Delta v\\,dA` of this one contact. [W]
-    """
-
-    semi_axis_rolling: np.ndarray
-    semi_axis_transverse: np.ndarray
-    max_pressure: np.ndarray
-    film_thickness: np.ndarray
-    traction_coefficient: np.ndarray
-    spin_moment_coefficient: np.ndarray | None
-    lateral_force_coefficient: np.ndarray | None
-    dissipation: np.ndarray
-
-
-@dataclass(frozen=True)
-class OperatingPoint:
-    """Steady operating point(s) of a variator; arrays share the broadcast input shape.
-
-    Attributes
-    ----------
-    variator : str
-    geometric_ratio : ndarray
-        :math:`s_{rID} = r_A/r_B`. [-]
-    tilt_angle : ndarray
-        :math:`\\gamma`. [rad]
-    input_torque_coefficient, output_torque_coefficient : ndarray
-        :math:`t_{in} = T_{in}/(m n F_N r_{in})`, :math:`t_{out}`. [-]
-    efficiency : ndarray
-        :math:`\\nu = T_{out}\\omega_{out}/(T_{in}\\omega_{in})`. [-]
-    speed_ratio : ndarray
-        :math:`s_r = \\omega_{out}/\\omega_{in}` of the power flow. [-]
-    creep_in, creep_out, creep_total : ndarray
-        :math:`C_{r,in}`, :math:`C_{r,out}`, :math:`C_r` with :math:`1-C_r = (1-C_{r,in})(1-C_{r,out})`. [-]
-    roller_slip : ndarray
-        :math:`s_c = \\omega_2'/\\omega_2` (1 for single rollers). [-]
-    spin_in, spin_out : ndarray
-        :math:`\\sigma_{21}`, :math:`\\sigma_{23}`. [-]
-    input_contact, output_contact : ContactResult
-    roller_contact : ContactResult or None
-        DFTV roller–roller line contact.
-    bearing_loss : ndarray
-        Bearing friction power of one roller set. [W]
-    input_power : ndarray
-        Power into one roller set, :math:`T_{in}\\omega_{in}/(m n)`. [W]
-    power_balance_error : ndarray
-        :math:`(1-\\nu) - (\\sum D + P_B)/P_{in}`; zero up to quadrature/solver error. [-]
-    converged : ndarray of bool
-        All root solves converged (False for gross slip).
-    gross_slip : ndarray of bool
-        The torque exceeds what a contact can transmit at creep <= ``CREEP_MAX``.
-    reverse : bool
-        Power flows from disc B to disc A.
-    normal_load : float
-        [N]
-    input_speed : float
-        [rad/s]
-    """
-
-    variator: str
-    geometric_ratio: np.ndarray
-    tilt_angle: np.ndarray
-    input_torque_coefficient: np.ndarray
-    output_torque_coefficient: np.ndarray
-    efficiency: np.ndarray
-    speed_ratio: np.ndarray
-    creep_in: np.ndarray
-    creep_out: np.ndarray
-    creep_total: np.ndarray
-    roller_slip: np.ndarray
-    spin_in: np.ndarray
-    spin_out: np.ndarray
-    input_contact: ContactResult
-    output_contact: ContactResult
-    roller_contact: ContactResult | None
-    bearing_loss: np.ndarray
-    input_power: np.ndarray
-    power_balance_error: np.ndarray
-    converged: np.ndarray
-    gross_slip: np.ndarray
-    reverse: bool
-    normal_load: float
-    input_speed: float
-
-    def to_dict(self) -> dict:
-        """Plain-Python (JSON-ready) dictionary; arrays become nested lists."""
-        return _plain(self)
-
-
-def _plain(obj):
-    if isinstance(obj, (OperatingPoint, ContactResult)):
-        return {f.name: _plain(getattr(obj, f.name)) for f in fields(obj)}
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
-
-
 class _Problem:
     """Geometry, Hertz, film and prepared contacts of a flat batch of operating points."""
 
@@ -268,8 +151,8 @@ class _Problem:
             hz = elliptical_contact(self.normal_load, Rx, Ry, E, method=options.hertz_method)
             h = film_ellipse(u, lub.viscosity_ambient, lub.pressure_viscosity_coefficient, E, Rx, hz.ellipticity, self.normal_load)
             shape = self.ratio.shape
-            arrays = tuple(np.broadcast_to(v, shape) for v in (hz.semi_axis_x, hz.semi_axis_y, hz.max_pressure, h))
-            self.contacts.append((Rx, hz, h, arrays))
+            arrays = tuple(np.broadcast_to(x, shape) for x in (hz.semi_axis_x, hz.semi_axis_y, hz.max_pressure, h))
+            self.contacts.append((hz, h, arrays))  # Hertz contact, film thickness, flat kernel inputs
         self.quadrature = quad
 
         if v.is_double_roller:
@@ -290,7 +173,7 @@ class _Problem:
         r1 = self.r_in[idx]
         v = self.variator
         spin = input_spin_coefficient(self.psi_in[idx], v.aspect_ratio, self.r2 / v.cavity_radius, v.spin_axis_angle, creep)
-        a, b, p, h = (arr[idx] for arr in self.contacts[0][3])
+        a, b, p, h = (arr[idx] for arr in self.contacts[0][2])
         res = ellipse_integrals(a, b, p, h, -creep * w1 * r1, -spin * w1, v.lubricant, self.quadrature)
         mu = -res.force_x / self.normal_load
         chi = -res.spin_moment / (self.normal_load * r1)
@@ -303,7 +186,7 @@ class _Problem:
         v = self.variator
         spin = output_spin_coefficient(self.psi_out[idx], v.aspect_ratio, self.r2 / v.cavity_radius, v.spin_axis_angle, creep)
         w3 = roller_surface_speed * (1.0 - creep) / r3
-        a, b, p, h = (arr[idx] for arr in self.contacts[1][3])
+        a, b, p, h = (arr[idx] for arr in self.contacts[1][2])
         res = ellipse_integrals(a, b, p, h, creep * roller_surface_speed, -spin * w3, v.lubricant, self.quadrature)
         mu = res.force_x / self.normal_load
         chi = -res.spin_moment / (self.normal_load * r3)
@@ -318,41 +201,32 @@ class _Problem:
 
 
 #: Half-width of the first bracket tried around a guess, in the log-creep variable
-#: (a factor e^3 = 20 in creep either side); elements whose root lies outside are
-#: solved again on the full bracket [-Z_MAX, Z_MAX].
+#: (a factor e^3 = 20 in creep either side).
 _GUESS_HALF_WIDTH = 3.0
 
 
 def _solve(residual, n, args, guess=None):
-    """Root of a monotone residual in the log-creep variable, all elements at once.
-
-    With ``guess`` (log-creep values), a narrow bracket around it is tried first; the
-    full bracket [-Z_MAX, Z_MAX] is used where the narrow one holds no root.
-    """
-    full_lo, full_hi = np.full(n, -_Z_MAX), np.full(n, _Z_MAX)
+    """Root of a monotone residual in the log-creep variable on [-Z_MAX, Z_MAX], all elements at once."""
+    lower, upper = np.full(n, -_Z_MAX), np.full(n, _Z_MAX)
     if guess is None:
-        return find_roots(residual, full_lo, full_hi, args=args)
-    guess = np.clip(guess, -_Z_MAX + _GUESS_HALF_WIDTH, _Z_MAX - _GUESS_HALF_WIDTH)
-    first = find_roots(residual, guess - _GUESS_HALF_WIDTH, guess + _GUESS_HALF_WIDTH, args=args)
-    retry = np.flatnonzero(np.isnan(first.x))
-    if retry.size == 0:
-        return first
-    again = find_roots(residual, full_lo[retry], full_hi[retry], args=tuple(a[retry] for a in args))
-    x, conv, nit, nfev = (np.array(v) for v in (first.x, first.converged, first.iterations, first.function_evaluations))
-    x[retry], conv[retry] = again.x, again.converged
-    nit[retry] += again.iterations
-    nfev[retry] += again.function_evaluations
-    return RootResult(x, conv, nit, nfev)
+        return find_roots(residual, lower, upper, args=args)
+    return find_roots_near(residual, guess, _GUESS_HALF_WIDTH, lower, upper, args=args)
 
 
-def _finish(problem: _Problem, t_in_target, creep_in, gross):
-    """Steps 2-4 of the solution for known input creep; returns an OperatingPoint."""
+def _finish(problem: _Problem, t_in_target, creep_in, gross, converged):
+    """Steps 2-4 of the solution for known input creep; returns an OperatingPoint.
+
+    ``gross`` marks points already known to slip at the input contact; ``converged`` is
+    False where the input-creep solve failed (those points are carried as gross slip
+    with ``converged = False``, so that nothing downstream runs on a NaN creep).
+    """
     v = problem.variator
     n = problem.ratio.size
     Fn, w1, r0 = problem.normal_load, problem.input_speed, v.cavity_radius
     idx = np.arange(n)
-    converged = ~gross.copy()
-    nan = np.full(n, np.nan)
+    converged = converged & ~gross
+    failed_in = ~converged & ~gross
+    gross = gross | failed_in  # from here on: "no valid solution"; split again at the end
     cin = np.where(gross, 0.0, creep_in)
     ins = problem.input_state(idx, cin)
     r2t = problem.r2 / r0
@@ -362,7 +236,7 @@ def _finish(problem: _Problem, t_in_target, creep_in, gross):
     roller_speed = w1 * problem.r_in * (1.0 - cin)  # omega_2 r_2
 
     slip = np.zeros(n)
-    mu_c = nan.copy()
+    mu_c = np.full(n, np.nan)
     line_diss = np.zeros(n)
     if v.is_double_roller:
         rct = v.cone_radius / r0
@@ -423,11 +297,13 @@ def _finish(problem: _Problem, t_in_target, creep_in, gross):
     diss = ins["res"].dissipation + outs["res"].dissipation + line_diss
     balance = (1.0 - eff) - (diss + bearing_loss) / p_in
 
+    invalid = gross.copy()
+
     def mask(a):
-        return np.where(gross, np.nan, a).reshape(problem.shape)
+        return np.where(invalid, np.nan, a).reshape(problem.shape)
 
     contacts = []
-    for (Rx, hz, h, _), state, r in ((problem.contacts[0], ins, problem.r_in), (problem.contacts[1], outs, problem.r_out)):
+    for (hz, h, _), state in ((problem.contacts[0], ins), (problem.contacts[1], outs)):
         contacts.append(
             ContactResult(
                 semi_axis_rolling=np.broadcast_to(hz.semi_axis_x, (n,)).reshape(problem.shape),
@@ -456,12 +332,10 @@ def _finish(problem: _Problem, t_in_target, creep_in, gross):
     # from-creep mode (no target): the input torque is that of the input contact even when a
     # downstream contact slips; solve mode in gross slip: report the requested torque.
     t_in_report = np.where(np.isnan(t_in_target), t_in, np.where(gross, t_in_target, t_in))
-    if np.any(converged != ~gross):
-        warnings.warn(
-            f"{v.name}: {int(np.sum(converged != ~gross))} operating point(s) did not converge",
-            RuntimeWarning,
-            stacklevel=3,
-        )
+    gross = invalid & ~failed_in  # a failed solve is reported as not converged, not as gross slip
+    n_failed = int(np.count_nonzero(~converged & ~gross))
+    if n_failed:
+        warnings.warn(f"{v.name}: {n_failed} operating point(s) did not converge", RuntimeWarning, stacklevel=3)
     return OperatingPoint(
         variator=v.name,
         geometric_ratio=problem.ratio.reshape(problem.shape),
@@ -543,14 +417,13 @@ def solve_operating_point(
     t_max = problem.input_state(idx, np.full(n, CREEP_MAX))["t"]
     gross = target >= t_max
     creep = np.zeros(n)
+    converged = np.ones(n, dtype=bool)
     sel = np.flatnonzero(~gross)
     if sel.size:
         rr = _solve(lambda z, i: problem.input_state(i, creep_from_log(z))["t"] - target[i], sel.size, (sel,))
         creep[sel] = creep_from_log(rr.x)
-        bad = ~rr.converged
-        if bad.any():  # counted as not converged through NaN creep
-            creep[sel[bad]] = np.nan
-    return _finish(problem, target, creep, gross)
+        converged[sel] = rr.converged & np.isfinite(rr.x)
+    return _finish(problem, target, creep, gross, converged)
 
 
 def operating_point_from_input_creep(
@@ -573,4 +446,5 @@ def operating_point_from_input_creep(
     ratio, creep = np.broadcast_arrays(check_finite("geometric_ratio", geometric_ratio), check_finite("creep_in", creep_in))
     problem = _Problem(variator, ratio, normal_load, input_speed, reverse, options)
     creep = np.ravel(creep).astype(float)
-    return _finish(problem, np.full(creep.size, np.nan), creep, np.zeros(creep.size, dtype=bool))
+    n = creep.size
+    return _finish(problem, np.full(n, np.nan), creep, np.zeros(n, dtype=bool), np.ones(n, dtype=bool))

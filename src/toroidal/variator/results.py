@@ -1,0 +1,127 @@
+"""Typed results of the variator solver: the state of each contact and of the operating point."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+__all__ = ["ContactResult", "OperatingPoint"]
+
+
+@dataclass(frozen=True)
+class ContactResult:
+    """State of one contact of a roller set (arrays over the operating points).
+
+    Attributes
+    ----------
+    semi_axis_rolling : ndarray
+        Semi-axis (half-width for the line contact) in the rolling direction. [m]
+    semi_axis_transverse : ndarray
+        Semi-axis across the rolling direction (half the length for the line contact). [m]
+    max_pressure : ndarray
+        Peak Hertz pressure. [Pa]
+    film_thickness : ndarray
+        [m]
+    traction_coefficient : ndarray
+        :math:`\\mu`, > 0 in the driving direction. [-]
+    spin_moment_coefficient : ndarray or None
+        :math:`\\chi = M_S/(F_N r)`, sign of the spin; None for the line contact. [-]
+    lateral_force_coefficient : ndarray or None
+        :math:`F_y/F_N` (zero by symmetry; a check); None for the line contact. [-]
+    dissipation : ndarray
+        :math:`\\iint\\tau\\cdot\\Delta v\\,dA` of this one contact. [W]
+    """
+
+    semi_axis_rolling: np.ndarray
+    semi_axis_transverse: np.ndarray
+    max_pressure: np.ndarray
+    film_thickness: np.ndarray
+    traction_coefficient: np.ndarray
+    spin_moment_coefficient: np.ndarray | None
+    lateral_force_coefficient: np.ndarray | None
+    dissipation: np.ndarray
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Steady operating point(s) of a variator; arrays share the broadcast input shape.
+
+    Attributes
+    ----------
+    variator : str
+    geometric_ratio : ndarray
+        :math:`s_{rID} = r_A/r_B`. [-]
+    tilt_angle : ndarray
+        :math:`\\gamma`. [rad]
+    input_torque_coefficient, output_torque_coefficient : ndarray
+        :math:`t_{in} = T_{in}/(m n F_N r_{in})`, :math:`t_{out}`. [-]
+    efficiency : ndarray
+        :math:`\\nu = T_{out}\\omega_{out}/(T_{in}\\omega_{in})`. [-]
+    speed_ratio : ndarray
+        :math:`s_r = \\omega_{out}/\\omega_{in}` of the power flow. [-]
+    creep_in, creep_out, creep_total : ndarray
+        :math:`C_{r,in}`, :math:`C_{r,out}`, :math:`C_r` with :math:`1-C_r = (1-C_{r,in})(1-C_{r,out})`. [-]
+    roller_slip : ndarray
+        :math:`s_c = \\omega_2'/\\omega_2` (1 for single rollers). [-]
+    spin_in, spin_out : ndarray
+        :math:`\\sigma_{21}`, :math:`\\sigma_{23}`. [-]
+    input_contact, output_contact : ContactResult
+    roller_contact : ContactResult or None
+        DFTV roller–roller line contact.
+    bearing_loss : ndarray
+        Bearing friction power of one roller set. [W]
+    input_power : ndarray
+        Power into one roller set, :math:`T_{in}\\omega_{in}/(m n)`. [W]
+    power_balance_error : ndarray
+        :math:`(1-\\nu) - (\\sum D + P_B)/P_{in}`; zero up to quadrature/solver error. [-]
+    converged : ndarray of bool
+        All root solves converged (False for gross slip).
+    gross_slip : ndarray of bool
+        The torque exceeds what a contact can transmit at creep <= ``CREEP_MAX``.
+    reverse : bool
+        Power flows from disc B to disc A.
+    normal_load : float
+        [N]
+    input_speed : float
+        [rad/s]
+    """
+
+    variator: str
+    geometric_ratio: np.ndarray
+    tilt_angle: np.ndarray
+    input_torque_coefficient: np.ndarray
+    output_torque_coefficient: np.ndarray
+    efficiency: np.ndarray
+    speed_ratio: np.ndarray
+    creep_in: np.ndarray
+    creep_out: np.ndarray
+    creep_total: np.ndarray
+    roller_slip: np.ndarray
+    spin_in: np.ndarray
+    spin_out: np.ndarray
+    input_contact: ContactResult
+    output_contact: ContactResult
+    roller_contact: ContactResult | None
+    bearing_loss: np.ndarray
+    input_power: np.ndarray
+    power_balance_error: np.ndarray
+    converged: np.ndarray
+    gross_slip: np.ndarray
+    reverse: bool
+    normal_load: float
+    input_speed: float
+
+    def to_dict(self) -> dict:
+        """Plain-Python (JSON-ready) dictionary; arrays become nested lists."""
+        return _plain(self)
+
+
+def _plain(obj):
+    if isinstance(obj, (OperatingPoint, ContactResult)):
+        return {f.name: _plain(getattr(obj, f.name)) for f in fields(obj)}
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
