@@ -35,7 +35,7 @@ def test_newtonian_limit_closed_form(sliding, spin, backend):
     # on each radial segment, so only rounding (and the 1e-12 Roelands index) is left.
     npt.assert_allclose(res.force_x, newtonian_creep_force(eta, sliding, A, B, H), rtol=1e-9, atol=1e-12)
     npt.assert_allclose(res.spin_moment, newtonian_spin_moment(eta, spin, A, B, H), rtol=1e-9, atol=1e-15)
-    npt.assert_allclose(res.force_y, 0.0, atol=1e-12 * (abs(res.force_x[0]) + 1))
+    npt.assert_allclose(res.force_y, 0.0, atol=1e-12 * (abs(res.force_x[0]) + 1))  # whole-ellipse rule (numpy)
 
 
 def test_fully_saturated_limit_at_zero_spin(backend):
@@ -63,6 +63,8 @@ def test_symmetries_in_spin(sliding, backend):
     # mu even and chi odd in the spin; the rule is symmetric under y -> -y, so to rounding
     npt.assert_allclose(minus.force_x, plus.force_x, rtol=1e-12, atol=1e-12 * scale)
     npt.assert_allclose(minus.spin_moment, -plus.spin_moment, rtol=1e-12, atol=1e-15 * scale)
+    # F_y = 0 by symmetry: the numpy kernel integrates the whole ellipse, so this is a real
+    # check there; the compiled kernel integrates half of it and relies on the symmetry.
     npt.assert_allclose([plus.force_y, minus.force_y], 0.0, atol=1e-12 * scale)
 
 

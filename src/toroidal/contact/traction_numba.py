@@ -2,7 +2,11 @@
 
 The same equations and the same quadrature as the numpy kernel in
 :mod:`toroidal.contact.traction`, fused into one loop per contact (no temporaries) and
-run in parallel over the contacts of a batch. It supports the model forms of
+run in parallel over the contacts of a batch. It also uses the mirror symmetry of the
+contact, x -> -x (Hertz pressure even in x; sliding field (dv0 - w y, w x), so tau_x is
+even and tau_y odd in x): F_x, M_n and D are twice their integrals over the half x > 0
+(the angular nodes are mirror-symmetric in pairs), and F_y = 0 exactly. The numpy kernel
+integrates the whole ellipse and is what the tests check F_y = 0 against. It supports the model forms of
 :class:`~toroidal.rheology.fluids.Lubricant` (Roelands viscosity, linear limiting shear
 stress, Bair–Winer law); the numpy kernel is the reference and the tests run both.
 """
@@ -26,7 +30,6 @@ def _kernel(a, b, p0, h, s0, w, split, seg_t, seg_w, cos_phi, sin_phi, angle_wei
     for i in prange(n):
         us = math.sqrt(1.0 - split[i] * split[i])
         fx = 0.0
-        fy = 0.0
         mn = 0.0
         diss = 0.0
         for seg in range(2):
@@ -55,23 +58,26 @@ def _kernel(a, b, p0, h, s0, w, split, seg_t, seg_w, cos_phi, sin_phi, angle_wei
                     if sp > 0.0:
                         g = tau / sp * wr
                         fx += g * vx
-                        fy += g * vy
                         mn += g * (x * vy - y * vx)
         area = a[i] * b[i]
         out[0, i] = fx * area
-        out[1, i] = fy * area
+        out[1, i] = 0.0  # odd in x: zero by the mirror symmetry the half-domain rule relies on
         out[2, i] = mn * area
         out[3, i] = diss * area
 
 
 def ellipse_integrals_compiled(a, b, p0, h, s0, w, split, quadrature, lubricant) -> np.ndarray:
-    """Run the compiled kernel on flat float64 arrays; returns shape (4, n): Fx, Fy, Mn, D."""
+    """Run the compiled kernel on flat float64 arrays; returns shape (4, n): Fx, Fy (= 0), Mn, D."""
     out = np.empty((4, a.shape[0]))
     lub = lubricant
+    half = quadrature.cos_angle > 0.0  # one node of each mirror pair (phi, pi - phi)
+    if 2 * np.count_nonzero(half) != quadrature.n_angular:
+        raise ValueError("the angular rule must pair its nodes under x -> -x")
     _kernel(
         a, b, p0, h, s0, w, split,
         np.asarray(quadrature.segment_nodes), np.asarray(quadrature.segment_weights),
-        np.asarray(quadrature.cos_angle), np.asarray(quadrature.sin_angle), float(quadrature.angle_weight),
+        np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
+        2.0 * float(quadrature.angle_weight),
         float(lub.viscosity_ambient), float(np.log(lub.pole_viscosity / lub.viscosity_ambient)),
         float(lub.pole_pressure), float(lub.roelands_index),
         float(lub.limiting_shear_stress_ambient), float(lub.limiting_shear_stress_slope), out,

@@ -28,7 +28,9 @@ class ContactResult:
     spin_moment_coefficient : ndarray or None
         :math:`\\chi = M_S/(F_N r)`, sign of the spin; None for the line contact. [-]
     lateral_force_coefficient : ndarray or None
-        :math:`F_y/F_N` (zero by symmetry; a check); None for the line contact. [-]
+        :math:`F_y/F_N`, zero by the mirror symmetry of the contact: a check with the numpy
+        kernel (``TOROIDAL_BACKEND=numpy``), exactly 0 with the compiled one, which
+        integrates half the ellipse; None for the line contact. [-]
     dissipation : ndarray
         :math:`\\iint\\tau\\cdot\\Delta v\\,dA` of this one contact. [W]
     """
