@@ -144,56 +144,15 @@ class KersProblem:
         s_min, s_max = self._ratio_range
         eta_fm = float(self.kers.final_multiplier.efficiency)
         capacity = float(self.kers.torque_capacity)
+        chain = stepper.chain_parameters(
+            two_over_j, e_min, e_max, loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity
+        )
         if self.backend == "reference":
             limits = StepLimits(w_min, w_max, s_min, s_max, tfm)
-            return stepper.strategy_period(
-                self.strategy,
-                limits,
-                dt,
-                w2,
-                demand,
-                energy,
-                two_over_j,
-                e_min,
-                e_max,
-                loss_rate,
-                tfm,
-                eta_fm,
-                s_min,
-                s_max,
-                nodes,
-                fwd,
-                rev,
-                inv_step,
-                capacity,
-                *outs,
-            )
+            return stepper.strategy_period(self.strategy, limits, dt, w2, demand, energy, chain, *outs)
         recovery_fraction, boost_fraction = self.strategy.kernel_parameters()
         greedy = stepper.get_kernels(self.backend)[1]
-        return greedy(
-            dt,
-            w2,
-            demand,
-            energy,
-            two_over_j,
-            w_min,
-            w_max,
-            e_min,
-            e_max,
-            loss_rate,
-            tfm,
-            eta_fm,
-            s_min,
-            s_max,
-            nodes,
-            fwd,
-            rev,
-            inv_step,
-            capacity,
-            float(recovery_fraction),
-            float(boost_fraction),
-            *outs,
-        )
+        return greedy(dt, w2, demand, energy, chain, w_min, w_max, float(recovery_fraction), float(boost_fraction), *outs)
 
     def _outputs(self):
         n = self._n

@@ -25,7 +25,7 @@ from __future__ import annotations
 import functools
 import math
 
-__all__ = ["BACKENDS", "BOOST", "IDLE", "MODE_NAMES", "RECOVER", "default_backend", "get_kernels"]
+__all__ = ["BACKENDS", "BOOST", "IDLE", "MODE_NAMES", "RECOVER", "chain_parameters", "default_backend", "get_kernels"]
 
 #: Step modes recorded in the history.
 IDLE, RECOVER, BOOST = 0, 1, 2
@@ -69,32 +69,14 @@ def _make(jit):
     """Build the step kernels with ``jit`` (identity for the Python reference)."""
     interp = jit(_interp)
 
-    def exchange(
-        torque_req,
-        ratio_req,
-        demand,
-        w2,
-        dt,
-        energy,
-        two_over_j,
-        e_min,
-        e_max,
-        loss_rate,
-        tfm,
-        eta_fm,
-        s_min,
-        s_max,
-        nodes,
-        fwd,
-        rev,
-        inv_step,
-        capacity,
-    ):
+    def exchange(torque_req, ratio_req, demand, w2, dt, energy, chain):
         """One step of physics for a requested torque and ratio.
 
-        Returns (torque, ratio, mode, new_energy, recovered, delivered, variator_loss,
-        multiplier_loss, slip_loss, flywheel_loss), energies in J.
+        ``chain`` is the tuple of :func:`chain_parameters`. Returns (torque, ratio, mode,
+        new_energy, recovered, delivered, variator_loss, multiplier_loss, slip_loss,
+        flywheel_loss), energies in J.
         """
+        (two_over_j, e_min, e_max, loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity) = chain
         loss = loss_rate * energy * dt
         loss = min(loss, energy)
         if w2 > 0.0 and torque_req != 0.0 and not math.isnan(ratio_req):
@@ -156,37 +138,19 @@ def _make(jit):
     exchange = jit(exchange)
 
     def greedy_period(
-        time_step,
-        propshaft_speed,
-        demand_torque,
-        energy,
-        two_over_j,
-        w_min,
-        w_max,
-        e_min,
-        e_max,
-        loss_rate,
-        tfm,
-        eta_fm,
-        s_min,
-        s_max,
-        nodes,
-        fwd,
-        rev,
-        inv_step,
-        capacity,
-        recovery_fraction,
-        boost_fraction,
-        out_torque,
-        out_ratio,
-        out_mode,
-        out_energy,
+        time_step, propshaft_speed, demand_torque, energy, chain, w_min, w_max,
+        recovery_fraction, boost_fraction, out_torque, out_ratio, out_mode, out_energy,
     ):
         """One period under :class:`GreedyChargeSustaining`; fills the ``out_*`` sequences.
 
         Returns (final_energy, recovered, delivered, variator_loss, multiplier_loss,
         slip_loss, flywheel_loss).
         """
+        two_over_j = chain[0]
+        loss_rate = chain[3]
+        tfm = chain[4]
+        s_min = chain[6]
+        s_max = chain[7]
         recovered = delivered = var_loss = fm_loss = slip = fw_loss = 0.0
         for k in range(len(time_step)):
             out_energy[k] = energy
@@ -214,27 +178,7 @@ def _make(jit):
                 out_ratio[k] = math.nan
                 out_mode[k] = IDLE
                 continue
-            r = exchange(
-                torque_req,
-                ratio_req,
-                demand,
-                w2,
-                dt,
-                energy,
-                two_over_j,
-                e_min,
-                e_max,
-                loss_rate,
-                tfm,
-                eta_fm,
-                s_min,
-                s_max,
-                nodes,
-                fwd,
-                rev,
-                inv_step,
-                capacity,
-            )
+            r = exchange(torque_req, ratio_req, demand, w2, dt, energy, chain)
             out_torque[k] = r[0]
             out_ratio[k] = r[1]
             out_mode[k] = r[2]
@@ -248,6 +192,17 @@ def _make(jit):
         return energy, recovered, delivered, var_loss, fm_loss, slip, fw_loss
 
     return exchange, jit(greedy_period)
+
+
+def chain_parameters(two_over_j, e_min, e_max, loss_rate, tfm, eta_fm, s_min, s_max, nodes, fwd, rev, inv_step, capacity):
+    """The driveline parameters every step needs, as the tuple the kernels take.
+
+    ``2/J`` [1/(kg m^2)], flywheel energy window [J], spin-down rate [1/s], final multiplier
+    ratio and efficiency [-], variator ratio range [-], efficiency-curve nodes and forward /
+    reverse values [-] with the inverse node step (0 if not uniform), torque capacity [N m].
+    """
+    return (float(two_over_j), float(e_min), float(e_max), float(loss_rate), float(tfm), float(eta_fm),
+            float(s_min), float(s_max), nodes, fwd, rev, float(inv_step), float(capacity))
 
 
 def _identity(function):
@@ -279,37 +234,15 @@ def default_backend() -> str:
     return "numba" if numba_available() else "python"
 
 
-def strategy_period(
-    strategy,
-    limits,
-    time_step,
-    propshaft_speed,
-    demand_torque,
-    energy,
-    two_over_j,
-    e_min,
-    e_max,
-    loss_rate,
-    tfm,
-    eta_fm,
-    s_min,
-    s_max,
-    nodes,
-    fwd,
-    rev,
-    inv_step,
-    capacity,
-    out_torque,
-    out_ratio,
-    out_mode,
-    out_energy,
-):
+def strategy_period(strategy, limits, time_step, propshaft_speed, demand_torque, energy, chain,
+                    out_torque, out_ratio, out_mode, out_energy):
     """One period under any :class:`~toroidal.kers.strategy.ControlStrategy` (pure Python).
 
     Same physics and return value as the greedy kernel; the strategy is asked once per
     moving, non-zero-demand step.
     """
     exchange = get_kernels("python")[0]
+    two_over_j = chain[0]
     recovered = delivered = var_loss = fm_loss = slip = fw_loss = 0.0
     for k in range(len(time_step)):
         out_energy[k] = energy
@@ -320,27 +253,7 @@ def strategy_period(
             torque_req, ratio_req = float(command[0]), float(command[1])
         else:
             torque_req, ratio_req = 0.0, math.nan
-        r = exchange(
-            torque_req,
-            ratio_req,
-            demand,
-            w2,
-            time_step[k],
-            energy,
-            two_over_j,
-            e_min,
-            e_max,
-            loss_rate,
-            tfm,
-            eta_fm,
-            s_min,
-            s_max,
-            nodes,
-            fwd,
-            rev,
-            inv_step,
-            capacity,
-        )
+        r = exchange(torque_req, ratio_req, demand, w2, time_step[k], energy, chain)
         out_torque[k] = r[0]
         out_ratio[k] = r[1]
         out_mode[k] = r[2]
