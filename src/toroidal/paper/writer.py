@@ -1,0 +1,243 @@
+"""Write a reproduction to a folder, atomically (I/O boundary; imports matplotlib).
+
+The files go into a temporary folder next to the target (same parent, so the final move is a
+rename on one file system); it replaces the target only when everything is written. Any
+exception — including ``KeyboardInterrupt`` and ``SystemExit`` — removes the temporary folder
+and leaves the target as it was.
+
+Layout of the output folder::
+
+    fig4.png fig4.svg ... fig7.png fig7.svg      the article's figures
+    fig4_dftv.csv fig5.csv fig6.csv fig7.csv      the data behind each figure
+    final_multiplier.csv final_multiplier_search.csv validation.csv assumptions.csv
+    results.json                                  everything, with provenance (schema toroidal.paper/1)
+    report.md report.html                         the report (HTML self-contained)
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import io
+import json
+import math
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+from toroidal.errors import InputError
+from toroidal.paper.report import render_html, render_markdown, report_blocks
+from toroidal.paper.validation import ARTICLE_BOOST
+
+__all__ = ["StagedDirectory", "check_output_directory", "write_reproduction", "write_paper", "FIGURES", "EXPECTED_FILES"]
+
+#: Figure stems written (PNG and SVG each).
+FIGURES = ("fig4", "fig5", "fig6", "fig7")
+_CSV = ("fig4_dftv.csv", "fig5.csv", "fig6.csv", "fig7.csv", "final_multiplier.csv", "final_multiplier_search.csv",
+        "validation.csv", "assumptions.csv")
+#: Every file of a complete output folder.
+EXPECTED_FILES = tuple(f"{s}.{e}" for s in FIGURES for e in ("png", "svg")) + _CSV + ("results.json", "report.md", "report.html")
+
+#: ``on_file(path)``: called after each file is written (progress display; tests inject interrupts).
+FileCallback = Callable[[Path], None]
+
+
+def check_output_directory(target: os.PathLike | str, *, force: bool = False) -> Path:
+    """The target folder as a Path; raise :class:`InputError` if it exists and ``force`` is False.
+
+    A path that exists and is not a folder is always refused.
+    """
+    path = Path(target)
+    if path.exists() or path.is_symlink():
+        if not path.is_dir():
+            raise InputError("--out", str(path), "a folder path (this is an existing file)")
+        if not force:
+            raise InputError("--out", str(path), "a folder that does not exist yet (it exists: pass --force to replace it)")
+    return path
+
+
+class StagedDirectory:
+    """Context manager: a temporary folder next to ``target`` that replaces it on success.
+
+    On entry the temporary folder ``.<name>.tmp-XXXX`` is created in the target's parent (the
+    parent is created if missing). On a clean exit the target (if any, and only with
+    ``force``) is moved aside, the temporary folder renamed to the target, and the old one
+    deleted. On any exception the temporary folder is deleted and the exception propagates.
+
+    Parameters
+    ----------
+    target : path-like
+    force : bool, optional
+        Replace an existing target.
+    """
+
+    def __init__(self, target: os.PathLike | str, *, force: bool = False):
+        self.target = check_output_directory(target, force=force)
+        self.force = force
+        self.path: Path | None = None
+
+    def __enter__(self) -> Path:
+        parent = self.target.absolute().parent
+        parent.mkdir(parents=True, exist_ok=True)
+        self.path = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.tmp-", dir=parent))
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(self.path, 0o777 & ~umask)  # mkdtemp makes it private; the result is an ordinary folder
+        return self.path
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        try:
+            if exc_type is None:
+                self._commit()
+        finally:
+            if self.path is not None and self.path.exists():
+                shutil.rmtree(self.path, ignore_errors=True)
+        return False
+
+    def _commit(self) -> None:
+        check_output_directory(self.target, force=self.force)  # it may have appeared meanwhile
+        old = None
+        if self.target.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.old-", dir=self.path.parent))
+            old.rmdir()
+            os.replace(self.target, old)
+        try:
+            os.replace(self.path, self.target)
+        except BaseException:
+            if old is not None:
+                os.replace(old, self.target)
+            raise
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+
+
+def _num(x):
+    if x is None:
+        return ""
+    x = float(x)
+    return repr(x) if math.isfinite(x) else ""
+
+
+def _write_csv(path: Path, header: list[str], rows) -> None:
+    with path.open("w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def _curve_rows(curves):
+    for c in curves:
+        for i in range(len(c.input_torque_coefficient)):
+            yield [c.variator, _num(c.geometric_ratio), _num(c.input_torque_coefficient[i]),
+                   _num(c.output_torque_coefficient[i]), _num(c.creep_total[i]), _num(c.efficiency[i]),
+                   _num(c.saturation_input_torque_coefficient), _num(c.saturation_output_torque_coefficient)]
+
+
+_CURVE_HEADER = ["variator", "geometric_ratio", "input_torque_coefficient", "output_torque_coefficient", "creep_total",
+                 "efficiency", "saturation_input_torque_coefficient", "saturation_output_torque_coefficient"]
+
+
+def _write_data(repro, out: Path, done: Callable[[Path], None]) -> None:
+    s = repro.settings
+    _write_csv(out / "fig4_dftv.csv", _CURVE_HEADER, _curve_rows(repro.fig4_curves()))
+    done(out / "fig4_dftv.csv")
+    _write_csv(out / "fig5.csv", _CURVE_HEADER, _curve_rows([c for r in s.fig5_ratios for c in repro.fig5_curves(r)]))
+    done(out / "fig5.csv")
+    rows = []
+    for v in s.variators:
+        for direction, curve in (("forward", repro.optimal_efficiency[v]), ("reverse", repro.optimal_efficiency_reverse[v])):
+            for i in range(curve.geometric_ratio.size):
+                rows.append([v, direction, _num(curve.geometric_ratio[i]), _num(curve.efficiency[i]),
+                             _num(curve.input_torque_coefficient[i]), _num(curve.speed_ratio[i])])
+    _write_csv(out / "fig6.csv", ["variator", "power_flow", "geometric_ratio", "optimal_efficiency",
+                                  "optimal_input_torque_coefficient", "speed_ratio"], rows)
+    done(out / "fig6.csv")
+    energy_names = list(repro.kers[s.cycles[0], s.variators[0]].optimum.result.energies.as_dict())
+    rows, table, search = [], [], []
+    for c in s.cycles:
+        for v in s.variators:
+            k = repro.kers[c, v]
+            res = k.optimum.result
+            rows.append([c, v, _num(k.final_multiplier_ratio), _num(k.kers_boost), _num(ARTICLE_BOOST.get((c, v), math.nan) / 100),
+                         _num(k.round_trip_efficiency), res.periods, res.converged, _num(res.energy_audit_relative_error)]
+                        + [_num(e) for e in res.energies.as_dict().values()])
+            table.append([c, v, _num(k.final_multiplier_ratio), _num(k.kers_boost)])
+            search += [[c, v, _num(x), _num(b)] for x, b in zip(k.optimum.grid_ratio, k.optimum.grid_boost, strict=True)]
+    _write_csv(out / "fig7.csv", ["cycle", "variator", "final_multiplier_ratio", "kers_boost", "article_kers_boost",
+                                  "round_trip_efficiency", "periods", "converged", "energy_audit_relative_error"]
+               + [f"{n}_j" for n in energy_names], rows)
+    done(out / "fig7.csv")
+    _write_csv(out / "final_multiplier.csv", ["cycle", "variator", "optimal_final_multiplier_ratio", "kers_boost"], table)
+    done(out / "final_multiplier.csv")
+    _write_csv(out / "final_multiplier_search.csv", ["cycle", "variator", "final_multiplier_ratio", "kers_boost"], search)
+    done(out / "final_multiplier_search.csv")
+    _write_csv(out / "validation.csv", ["item", "check", "target", "article", "model", "tolerance", "status", "source", "value"],
+               [[r.item, r.check, r.target, r.article, r.model, r.tolerance, r.status, r.source, _num(r.value)] for r in repro.validation])
+    done(out / "validation.csv")
+    _write_csv(out / "assumptions.csv", ["item", "topic", "article", "value", "source"],
+               [[a.item, a.topic, a.article, a.value, a.source] for a in repro.assumptions])
+    done(out / "assumptions.csv")
+
+
+def write_reproduction(repro, directory: os.PathLike | str, *, on_file: FileCallback | None = None) -> list[Path]:
+    """Write figures, CSV, ``results.json`` and the report of ``repro`` into an existing folder.
+
+    Parameters
+    ----------
+    repro : Reproduction
+    directory : path-like
+        An existing (normally empty, staged) folder.
+    on_file : callable, optional
+        Called with each path after it is written.
+
+    Returns
+    -------
+    list of Path
+        The files written, in order.
+    """
+    from toroidal.plotting import figure_4, figure_5, figure_6, figure_7
+
+    out = Path(directory)
+    written: list[Path] = []
+
+    def done(path: Path) -> None:
+        written.append(path)
+        if on_file is not None:
+            on_file(path)
+
+    article = {k: v for k, v in ARTICLE_BOOST.items()}
+    makers = {"fig4": figure_4, "fig5": figure_5, "fig6": figure_6, "fig7": lambda r: figure_7(r, article=article)}
+    png: dict[str, bytes] = {}
+    for stem in FIGURES:
+        handles = makers[stem](repro)
+        buf = io.BytesIO()
+        handles.figure.savefig(buf, format="png", dpi=120)
+        png[stem] = buf.getvalue()
+        (out / f"{stem}.png").write_bytes(png[stem])
+        done(out / f"{stem}.png")
+        handles.figure.savefig(out / f"{stem}.svg", format="svg", metadata={"Date": None})
+        done(out / f"{stem}.svg")
+    _write_data(repro, out, done)
+
+    payload = repro.to_dict()
+    payload = {"schema": repro.provenance.schema, **payload, "files": list(EXPECTED_FILES)}
+    (out / "results.json").write_text(json.dumps(payload, indent=1, allow_nan=False, ensure_ascii=False) + "\n", encoding="utf-8")
+    done(out / "results.json")
+
+    blocks = report_blocks(repro, list(EXPECTED_FILES))
+    (out / "report.md").write_text(render_markdown(blocks), encoding="utf-8")
+    done(out / "report.md")
+    images = {stem: "data:image/png;base64," + base64.b64encode(data).decode("ascii") for stem, data in png.items()}
+    (out / "report.html").write_text(render_html(blocks, images, title="toroidal paper — Bottiglione et al. 2013"), encoding="utf-8")
+    done(out / "report.html")
+    return written
+
+
+def write_paper(repro, target: os.PathLike | str, *, force: bool = False, on_file: FileCallback | None = None) -> Path:
+    """Write ``repro`` into ``target`` atomically (see :class:`StagedDirectory`). Returns the target."""
+    staged = StagedDirectory(target, force=force)
+    with staged as tmp:
+        write_reproduction(repro, tmp, on_file=on_file)
+    return staged.target

@@ -1,0 +1,105 @@
+"""The article's Figs. 4-7 drawn from a :class:`~toroidal.paper.Reproduction`.
+
+Each function returns :class:`PlotHandles` of a new Agg-backed figure (no pyplot state, no
+display) whose suptitle carries the article's figure number.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from toroidal.plotting.handles import PlotHandles
+from toroidal.plotting.kers import plot_kers_bars
+from toroidal.plotting.variator import plot_efficiency_curves, plot_optimal_efficiency, plot_traction_curves
+
+if TYPE_CHECKING:  # pragma: no cover
+    from toroidal.paper import Reproduction
+
+__all__ = ["figure_4", "figure_5", "figure_6", "figure_7", "FIG4_COLOURS", "CYCLE_LABELS"]
+
+#: Fig. 4 colours as in the article's caption (MODEL.md §5 item 16): 0.5 black, 1 blue, 2 red.
+FIG4_COLOURS = {0.5: "black", 1.0: "tab:blue", 2.0: "tab:red"}
+#: Display names of the article's cycles.
+CYCLE_LABELS = {"ftp75": "FTP-75 (urban)", "ftp_mixed": "FTP (mixed)"}
+
+
+def _figure(width: float, height: float):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), layout="constrained", dpi=100)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _quick_note(fig, repro) -> None:
+    if repro.settings.quick:
+        title = fig.get_suptitle()
+        fig.suptitle(f"{title}  [--quick: coarse settings]")
+
+
+def figure_4(repro: Reproduction) -> PlotHandles:
+    """Fig. 4: DFTV traction curves (a) and efficiency (b) at the Fig. 4 ratios."""
+    fig = _figure(11.0, 4.5)
+    ax_a, ax_b = fig.subplots(1, 2)
+    curves = repro.fig4_curves()
+    labels = [f"$s_{{rID}}$ = {c.geometric_ratio:g}" for c in curves]
+    colours = [FIG4_COLOURS.get(c.geometric_ratio) for c in curves]
+    a = plot_traction_curves(curves, ax=ax_a, labels=labels, colours=colours)
+    b = plot_efficiency_curves(curves, ax=ax_b, labels=labels, colours=colours)
+    ax_a.set_title("(a) output torque coefficient vs total creep")
+    ax_b.set_title("(b) efficiency vs input torque coefficient")
+    s = repro.settings
+    fig.suptitle(f"Fig. 4 — DFTV performance ($F_N$ = {s.normal_load / 1e3:g} kN, $\\omega_1$ = "
+                 f"{s.input_speed * 60 / (2 * 3.141592653589793):.0f} rpm)")
+    _quick_note(fig, repro)
+    return PlotHandles(fig, (ax_a, ax_b), a.artists + b.artists, (a.legend, b.legend))
+
+
+def figure_5(repro: Reproduction) -> PlotHandles:
+    """Fig. 5: the three variators at the Fig. 5 ratios; top traction, bottom efficiency."""
+    ratios = repro.settings.fig5_ratios
+    fig = _figure(4.2 * len(ratios), 8.0)
+    axes = fig.subplots(2, len(ratios), squeeze=False)
+    artists, legends = [], []
+    for j, r in enumerate(ratios):
+        curves = repro.fig5_curves(r)
+        labels = [c.variator.upper() for c in curves]
+        a = plot_traction_curves(curves, ax=axes[0, j], labels=labels)
+        b = plot_efficiency_curves(curves, ax=axes[1, j], labels=labels)
+        axes[0, j].set_title(f"(a) $s_{{rID}}$ = {r:g}")
+        axes[1, j].set_title(f"(b) $s_{{rID}}$ = {r:g}")
+        artists += list(a.artists + b.artists)
+        legends += [a.legend, b.legend]
+    s = repro.settings
+    fig.suptitle(f"Fig. 5 — DFTV, SHTV and SFTV compared ($F_N$ = {s.normal_load / 1e3:g} kN, 2000 rpm)")
+    _quick_note(fig, repro)
+    return PlotHandles(fig, tuple(axes.ravel()), tuple(artists), tuple(legends))
+
+
+def figure_6(repro: Reproduction, *, reverse: bool = False) -> PlotHandles:
+    """Fig. 6: optimal efficiency against the geometric ratio (``reverse`` adds the reverse flow)."""
+    fig = _figure(7.0, 4.8)
+    ax = fig.subplots()
+    curves = [repro.optimal_efficiency[v] for v in repro.settings.variators]
+    if reverse:
+        curves += [repro.optimal_efficiency_reverse[v] for v in repro.settings.variators]
+    h = plot_optimal_efficiency(curves, ax=ax)
+    fig.suptitle("Fig. 6 — optimal efficiency of the three variators vs geometric ratio")
+    _quick_note(fig, repro)
+    return PlotHandles(fig, (ax,), h.artists, h.legend)
+
+
+def figure_7(repro: Reproduction, *, article=None) -> PlotHandles:
+    """Fig. 7: KERS boost (a) and round-trip efficiency (b); ``article`` values marked on (a)."""
+    fig = _figure(11.0, 4.5)
+    ax_a, ax_b = fig.subplots(1, 2)
+    s = repro.settings
+    kw = dict(cycles=s.cycles, variators=s.variators, cycle_labels=CYCLE_LABELS)
+    a = plot_kers_bars(repro.kers, metric="kers_boost", ax=ax_a, article=article, **kw)
+    b = plot_kers_bars(repro.kers, metric="round_trip_efficiency", ax=ax_b, **kw)
+    ax_a.set_title("(a) KERS boost")
+    ax_b.set_title("(b) round-trip efficiency")
+    fig.suptitle("Fig. 7 — KERS with each variator, final multiplier ratio optimised per variator and cycle")
+    _quick_note(fig, repro)
+    return PlotHandles(fig, (ax_a, ax_b), a.artists + b.artists, (a.legend, b.legend))

@@ -1,0 +1,130 @@
+"""`toroidal paper`: end-to-end quick run, output schema, refusal, atomic writing, interrupts."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from toroidal.cli.main import main
+from toroidal.paper.provenance import SCHEMA
+from toroidal.paper.writer import EXPECTED_FILES, FIGURES
+
+MIN_PNG_BYTES = 20_000  # a blank 120-dpi figure is ~10 kB; the article's figures have curves, labels, legends
+MIN_SVG_BYTES = 20_000
+
+
+def _leftovers(parent: Path, name: str) -> list[Path]:
+    return sorted(parent.glob(f".{name}.*"))
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper") / "results"
+    status = main(["paper", "--quick", "--quiet", "--out", str(out)])
+    return status, out
+
+
+def test_quick_run_writes_every_file(quick_run):
+    status, out = quick_run
+    assert status == 0
+    assert sorted(p.name for p in out.iterdir()) == sorted(EXPECTED_FILES)
+    assert not _leftovers(out.parent, out.name), "temporary folder left behind"
+    for stem in FIGURES:
+        png, svg = (out / f"{stem}.png").read_bytes(), (out / f"{stem}.svg").read_text()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > MIN_PNG_BYTES, stem
+        assert "<svg" in svg and len(svg) > MIN_SVG_BYTES, stem
+        assert f"Fig. {stem[-1]}" in svg, f"{stem}: the article's figure number is in the title"
+
+
+def test_results_json_schema(quick_run):
+    _, out = quick_run
+    data = json.loads((out / "results.json").read_text())
+    assert data["schema"] == SCHEMA
+    for key in ("provenance", "settings", "figures", "final_multiplier", "validation", "validation_summary", "assumptions", "files"):
+        assert key in data, key
+    prov = data["provenance"]
+    for key in ("package_version", "git_commit", "command_line", "python", "versions", "wall_time_s", "parameters", "started_utc"):
+        assert key in prov, key
+    assert prov["versions"]["numpy"]
+    assert prov["git_commit"] is None or len(prov["git_commit"]) == 40
+    params = prov["parameters"]
+    for key in ("variators", "fluid", "vehicle", "flywheel", "final_multiplier", "model_options", "quadrature", "cycles"):
+        assert key in params, key
+    assert set(params["variators"]) == {"dftv", "shtv", "sftv"}
+    assert params["quadrature"]["disc_order"] == [48, 48]
+    assert data["settings"]["quick"] is True
+    figs = data["figures"]
+    assert [c["geometric_ratio"] for c in figs["fig4"]] == [0.5, 1.0, 2.0]
+    assert set(figs["fig5"]) == {"0.7", "1.0", "1.5"}
+    assert set(figs["fig6"]) == {"dftv", "shtv", "sftv"}
+    assert {(k["cycle"], k["variator"]) for k in figs["fig7"]} == {(c, v) for c in ("ftp75", "ftp_mixed") for v in ("dftv", "shtv", "sftv")}
+    assert len(data["final_multiplier"]) == 6
+    assert [a["item"] for a in data["assumptions"]] == list(range(1, 19))
+
+
+def test_validation_table_covers_every_target(quick_run):
+    _, out = quick_run
+    rows = json.loads((out / "results.json").read_text())["validation"]
+    assert {r["item"] for r in rows} == set(range(1, 14)), "one row or more per MODEL.md §3.1 target"
+    assert {r["status"] for r in rows} <= {"pass", "fail", "given"}
+    assert all(r["tolerance"] for r in rows), "every tolerance carries its reason"
+    given = {r["check"] for r in rows if r["status"] == "given"}
+    assert "12" in given and "13" not in given  # the KERS mass is a given; zeta vs Roelands is computed
+    md = (out / "report.md").read_text()
+    for item in range(1, 14):
+        assert f"| {item} |" in md
+    assert "QUICK RUN" in md
+
+
+def test_report_html_is_self_contained(quick_run):
+    _, out = quick_run
+    html = (out / "report.html").read_text()
+    assert html.count("data:image/png;base64,") == len(FIGURES)
+    assert "src='fig" not in html and 'src="fig' not in html
+    assert "Validation" in html and "Assumptions" in html
+
+
+def test_existing_folder_is_refused_without_force(quick_run, capsys):
+    _, out = quick_run
+    before = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
+    assert main(["paper", "--quick", "--quiet", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--force" in err and str(out) in err
+    assert {p.name: p.stat().st_mtime_ns for p in out.iterdir()} == before
+
+
+def test_cli_refusal_in_a_subprocess(quick_run):
+    _, out = quick_run
+    proc = subprocess.run([sys.executable, "-m", "toroidal.cli.main", "paper", "--out", str(out)],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("toroidal: error: --out") and proc.stderr.count("\n") == 1
+
+
+def test_sigint_while_writing_leaves_nothing(tmp_path):
+    """Ctrl-C after the first file is in the staging folder: no DIR, no temporary folder."""
+    out = tmp_path / "interrupted"
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen([sys.executable, "-m", "toroidal.cli.main", "paper", "--quick", "--quiet", "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    deadline = time.monotonic() + 120
+    sent = False
+    while time.monotonic() < deadline and proc.poll() is None:
+        staged = [p for p in _leftovers(tmp_path, out.name) if p.is_dir() and any(p.iterdir())]
+        if staged:
+            proc.send_signal(signal.SIGINT)
+            sent = True
+            break
+        time.sleep(0.002)
+    _, err = proc.communicate(timeout=60)
+    assert sent, f"the run ended before it started writing (rc {proc.returncode}): {err.decode()}"
+    assert proc.returncode == 130, err.decode()
+    assert not out.exists()
+    assert not _leftovers(tmp_path, out.name)
