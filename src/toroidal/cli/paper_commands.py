@@ -89,7 +89,7 @@ def register(subparsers) -> None:
             "against the article (MODEL.md §3.1); write PNG/SVG figures, CSV data, results.json and report.md/.html."
         ),
     )
-    p.add_argument("--out", default="paper-results", help="output folder (default: paper-results); must not exist unless --force")
+    p.add_argument("--out", default="results", help="output folder (default: results); must not exist unless --force")
     p.add_argument("--quick", action="store_true", help="coarse settings for tests (fewer points, coarser grids); said so in the report")
     p.add_argument("--force", action="store_true", help="replace an existing output folder")
     p.add_argument("--quiet", action="store_true", help="no progress and no summary (errors only)")

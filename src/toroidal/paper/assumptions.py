@@ -72,7 +72,6 @@ def article_assumptions(settings, curves=None) -> list[Assumption]:
         knee = " (this run: linear branch ends at Cr = " + ", ".join(f"{e:.4f}" for e in ends) + ")"
     mixed = CYCLES["ftp_mixed"]
     ftp = CYCLES["ftp75"]
-    rmin, rmax = dftv.ratio_range
     t_b = ", ".join(f"{v.name.upper()} {v.bearing_loss_coefficient(settings.normal_load):.3g}" for v in (dftv, shtv, sftv))
     return [
         Assumption(1, "spin coefficients", "eq. A-2 printed in the DFTV form only",
@@ -122,6 +121,7 @@ def article_assumptions(settings, curves=None) -> list[Assumption]:
                    f"on {settings.ratio_nodes} ratio nodes, linear interpolation; no speed or torque dependence",
                    "MODEL.md §4.4, §5 item 17 (the article's own assumption, §5.3)"),
         Assumption(18, "ratio spread", "0.5-2 (spread 4) for the three variators",
-                   f"geometric ratio {rmin:g}-{rmax:g} for DFTV, SHTV and SFTV, enforced by the tilt limits",
+                   "geometric ratio " + ", ".join(f"{v.name.upper()} {v.ratio_range[0]:g}-{v.ratio_range[1]:g}" for v in (dftv, shtv, sftv))
+                   + ", enforced by the tilt limits",
                    "MODEL.md §5 item 18, §1.2"),
     ]

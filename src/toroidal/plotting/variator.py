@@ -127,5 +127,5 @@ def plot_optimal_efficiency(curves: Sequence, *, ax=None, labels=None, colours=N
     ax.set_xlabel("geometric ratio $s_{rID}$ [-]")
     ax.set_ylabel("optimal efficiency $\\nu_{opt}$ [-]")
     ax.grid(True, alpha=0.3)
-    leg = ax.legend(loc="lower center", fontsize="small") if legend else None
+    leg = ax.legend(loc="best", fontsize="small") if legend else None
     return PlotHandles(fig, (ax,), tuple(lines), leg)
