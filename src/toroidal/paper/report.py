@@ -239,7 +239,7 @@ def readme_section(repro, *, figure_dir: str = "docs/figures/") -> str:
         "",
         f"Validation against the article's statements (MODEL.md §3.1): {summary['pass']} pass, {summary['fail']} fail, "
         f"{summary['given']} given by the article (inputs, not computed). Full run of package {p.package_version}"
-        + (f", commit {p.git_commit[:10]}" if p.git_commit else "") + f", {p.wall_time_s:.0f} s.",
+        + (f", commit {p.git_commit[:10]}" if p.git_commit else "") + ".",
         "",
         _md_table(*validation_table(repro)),
         "",
