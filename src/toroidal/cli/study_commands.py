@@ -1,0 +1,162 @@
+"""Study subcommands: ``sweep``, ``optimise``, ``plot-study`` (thin: parse, call the library, report)."""
+
+from __future__ import annotations
+
+import json
+import shlex
+import sys
+import time
+from pathlib import Path
+
+from toroidal.errors import InputError
+
+__all__ = ["register", "ProgressLine"]
+
+
+class ProgressLine:
+    """One self-overwriting progress line on a terminal's stderr (nothing elsewhere)."""
+
+    def __init__(self, stream=None, enabled: bool = True):
+        self.stream = sys.stderr if stream is None else stream
+        self.enabled = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
+        self._last = 0.0
+
+    def __call__(self, p) -> None:
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        if p.done < p.total and now - self._last < 0.2:
+            return
+        self._last = now
+        left = "?" if p.remaining is None else _duration(p.remaining)
+        pct = 100.0 * p.done / p.total if p.total else 100.0
+        self.stream.write(f"\r{p.done}/{p.total} cases ({pct:5.1f} %)  elapsed {_duration(p.elapsed)}  left ~{left}   ")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _duration(seconds: float) -> str:
+    seconds = max(0.0, seconds)
+    if seconds < 60:
+        return f"{seconds:.0f} s"
+    m, s = divmod(int(seconds), 60)
+    return f"{m} min {s:02d} s" if m < 60 else f"{m // 60} h {m % 60:02d} min"
+
+
+def _client(args):
+    """Context manager for the engine: None in-process (--workers 0), else a Dask client."""
+    import contextlib
+
+    from toroidal.studies.engine import study_client
+
+    if args.workers is not None and args.workers < 0:
+        raise InputError("--workers", args.workers, "a whole number >= 0 (0: in-process)")
+    if args.scheduler is None and args.workers == 0:
+        return contextlib.nullcontext(None)
+    if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
+        raise InputError("--scheduler", args.scheduler, "a scheduler address such as tcp://host:8786")
+    return study_client(args.scheduler, args.workers)
+
+
+def _out_dir(args, study_path: str) -> Path:
+    return Path(args.out) if args.out else Path("study-results") / Path(study_path).stem
+
+
+def _run_sweep(args) -> int:
+    from toroidal.studies.engine import run_study
+    from toroidal.studies.spec import load_study
+
+    study = load_study(args.study)  # refused here, before any work, if invalid
+    out = _out_dir(args, args.study)
+    progress = ProgressLine(enabled=not args.quiet)
+    command = "toroidal " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    try:
+        with _client(args) as client:
+            run = run_study(study, out, client=client, resume=args.resume, progress=progress, command=command)
+    finally:
+        progress.close()
+    counts = run.counts
+    print(
+        f"study {study.name!r}: {len(run.table)} cases "
+        + ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+        + f"; computed {run.computed}, reused {run.reused}, {run.tasks} tasks, {run.seconds:.1f} s"
+    )
+    print(f"results: {out / 'results.parquet'}, {out / 'results.csv'}")
+    failed = run.table[run.table.status != "ok"]
+    for _, row in failed.head(5).iterrows():
+        print(f"  case {row['case']} {row['status']}: {row['error']}")
+    if len(failed) > 5:
+        print(f"  ... and {len(failed) - 5} more (see the error column)")
+    return 0
+
+
+def _run_optimise(args) -> int:
+    from toroidal.studies.optimise import optimise_study
+    from toroidal.studies.spec import load_study
+
+    study = load_study(args.study)
+    if study.optimise is None:
+        raise InputError("optimise", None, f"an [optimise] table in {args.study}")
+    out = _out_dir(args, args.study)
+    quiet = args.quiet or not sys.stderr.isatty()
+
+    def report(g):
+        if not quiet:
+            sys.stderr.write(f"generation {g.generation:3d}: best {g.best_metric:.5g}  designs {g.evaluations}  convergence {g.convergence:.3g}\n")
+
+    command = "toroidal " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    with _client(args) as client:
+        result = optimise_study(study, out, client=client, resume=args.resume, callback=report, command=command)
+    if args.json:
+        print(json.dumps(result.summary(), indent=2, default=str))
+        return 0
+    print(f"optimise {result.metric} ({'max' if result.maximise else 'min'}) of study {study.name!r}")
+    for path, value in result.optimum.items():
+        print(f"  {path:34s} = {value:.6g}")
+    print(f"  {result.metric:34s} = {result.optimum_metric:.6g}   (base design {result.baseline_metric:.6g}; "
+          f"gain {result.gain:+.4g}, {100 * result.relative_gain:+.2f} %)")
+    for name, value in result.constraints.items():
+        print(f"  constraint {name:23s} = {value:.6g}")
+    print(f"  feasible {result.feasible}; {len(result.history)} generations, {result.evaluations} designs "
+          f"({result.computed} computed), {result.seconds:.1f} s; {result.message}")
+    print(f"results: {out}/optimum.json, history.csv, results.parquet")
+    return 0
+
+
+def _run_plot(args) -> int:
+    from toroidal.plotting.study import plot_study_dir
+
+    paths = plot_study_dir(args.dir)
+    for p in paths:
+        print(p)
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``sweep``, ``optimise`` and ``plot-study`` subcommands."""
+    def common(p):
+        p.add_argument("study", help="study TOML file (see studies/README.md)")
+        p.add_argument("--out", help="results directory (default: study-results/<study file name>)")
+        p.add_argument("--scheduler", help="address of an existing Dask scheduler, tcp://host:port "
+                       "(default: a LocalCluster on 127.0.0.1)")
+        p.add_argument("--workers", type=int, default=None,
+                       help="worker processes of the local cluster (default: CPU count; 0: run in this process)")
+        p.add_argument("--resume", action="store_true", help="continue a study: reuse the finished cases in --out")
+        p.add_argument("--quiet", action="store_true", help="no progress display")
+
+    p = subparsers.add_parser("sweep", help="run a design study: every case of a study file, on Dask")
+    common(p)
+    p.set_defaults(func=_run_sweep)
+
+    p = subparsers.add_parser("optimise", help="maximise a study metric by differential evolution, on Dask")
+    common(p)
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.set_defaults(func=_run_optimise)
+
+    p = subparsers.add_parser("plot-study", help="draw a study's results (PNG files into its directory)")
+    p.add_argument("dir", help="results directory of toroidal sweep or optimise")
+    p.set_defaults(func=_run_plot)

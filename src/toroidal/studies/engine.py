@@ -1,0 +1,508 @@
+"""Running a study: case evaluation, grouping into tasks, Dask scheduling, resume.
+
+The driver resolves every case (cheap), skips those already in the store, groups the rest
+into tasks with a cost model, and submits the tasks to a :class:`distributed.Client` (or runs
+them in a loop in-process). Each task evaluates its cases on one worker and returns their
+records; the driver persists each record as soon as its task finishes, keyed by the case
+hash. Tasks lost with a worker are rescheduled by Dask; since a record is keyed by its
+inputs, a rerun only rewrites an identical file, and the final table has every case exactly
+once.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+import os
+import time
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterable, Sequence
+
+import pandas as pd
+
+from toroidal import __version__
+from toroidal.errors import InputError
+from toroidal.studies.cases import CaseSpec, ResolvedCase, digest, generate_cases, resolve_case, unresolved_key
+from toroidal.studies.metrics import compute_metrics
+from toroidal.studies.spec import Study
+from toroidal.studies.store import CaseRecord, CaseStore, atomic_write_bytes, atomic_write_text
+
+__all__ = [
+    "CURVE_SECONDS",
+    "KERS_SECONDS_PER_CYCLE",
+    "MIN_TASK_SECONDS",
+    "Progress",
+    "StudyRun",
+    "evaluate_case",
+    "evaluate_batch",
+    "make_batches",
+    "study_client",
+    "run_study",
+    "Evaluator",
+]
+
+logger = logging.getLogger(__name__)
+
+#: Cost model of a case, for grouping cases into tasks and for the time-left estimate.
+#: Forward + reverse optimal-efficiency curves at 31 nodes: 0.3-0.5 s with the compiled
+#: kernel on one thread (benchmarks/bench_variator.py). [s]
+CURVE_SECONDS = 0.5
+#: Operating points at the ratio nodes for the peak pressure: one batched solve. [s]
+PRESSURE_SECONDS = 0.1
+#: Saturation at 3 ratios with bisection for the output-limited ones. [s]
+SATURATION_SECONDS = 0.5
+#: Final-multiplier optimisation: ~70 periodic simulations of FTP-75 with the compiled
+#: stepper, plus the KERS set-up; 20-25 ms measured per case and cycle. [s]
+KERS_SECONDS_PER_CYCLE = 0.02
+#: Shortest task: Dask's per-task cost (scheduling, pickling the cases and records, one
+#: network round trip, the driver's atomic writes) measured ~5-10 ms on loopback
+#: (benchmarks/bench_studies.py); 0.4 s of compute keeps it at 1-3 %, under the 5 % budget
+#: with a margin for a noisy machine. [s]
+MIN_TASK_SECONDS = 0.4
+#: Longest task when there is much work: bounds the work lost with a killed worker and keeps
+#: the progress display moving. [s]
+MAX_TASK_SECONDS = 10.0
+#: Tasks per worker aimed at, for load balance at the end of a study.
+TASKS_PER_WORKER = 4
+
+
+# ------------------------------------------------------------------------- evaluation
+def evaluate_case(case: ResolvedCase) -> CaseRecord:
+    """Compute one case; an exception becomes a ``failed`` record, never propagates.
+
+    Warnings are recorded (all of them, whatever the caller's filters), so that a case
+    gives the same record in-process, under pytest's warning filters, and on a worker.
+    """
+    t0 = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            values, status, error = compute_metrics(case), "ok", ""
+        except Exception as exc:  # a failing case is recorded, it never stops the study
+            values, status, error = {}, "failed", f"{type(exc).__name__}: {exc}"
+    text = "; ".join(sorted({f"{w.category.__name__}: {w.message}" for w in caught}))
+    return CaseRecord(case.key, status, values, error, text, time.perf_counter() - t0)
+
+
+def _limit_threads(numba_threads: int | None) -> None:
+    if numba_threads is None:
+        return
+    try:
+        import numba
+
+        numba.set_num_threads(min(int(numba_threads), numba.config.NUMBA_NUM_THREADS))
+    except ImportError:  # pragma: no cover - numba is a dependency
+        pass
+
+
+def evaluate_batch(cases: Sequence[ResolvedCase], numba_threads: int | None = None) -> list[CaseRecord]:
+    """Evaluate a task's cases in order (the unit of work sent to a Dask worker).
+
+    Parameters
+    ----------
+    cases : sequence of ResolvedCase
+    numba_threads : int, optional
+        Threads of numba's parallel kernels in this process; 1 on Dask workers, so that
+        workers sharing the cores do not oversubscribe them.
+    """
+    _limit_threads(numba_threads)
+    return [evaluate_case(c) for c in cases]
+
+
+def warm_up() -> str:
+    """Import the core and load the compiled kernels (a worker's first-call cost). Returns the pid."""
+    import numpy as np
+
+    from toroidal.variator.curves import optimal_efficiency
+    from toroidal.variator.presets import DFTV
+
+    optimal_efficiency(DFTV, np.array([1.0]))
+    from toroidal.cycles import get_cycle
+    from toroidal.driveline.cvt import VariatorEfficiency
+    from toroidal.driveline.kers_unit import KersUnit
+    from toroidal.driveline.vehicle import CITY_CAR
+    from toroidal.kers.simulate import KersProblem
+
+    KersProblem(CITY_CAR, KersUnit(VariatorEfficiency.synthetic()), get_cycle("ftp75")).kers_boost(21.0)
+    return str(os.getpid())
+
+
+# ------------------------------------------------------------------------- batching
+def estimated_seconds(case: ResolvedCase, curves_cached: bool) -> float:
+    """Cost-model estimate of one case's compute time. [s]"""
+    from toroidal.studies.metrics import METRICS
+
+    groups = {METRICS[m].group for m in case.metrics}
+    cost = 0.0
+    if groups & {"curves", "pressure", "kers"} and not curves_cached:
+        cost += CURVE_SECONDS * case.options.ratio_nodes / 31
+    if "pressure" in groups:
+        cost += PRESSURE_SECONDS
+    if "saturation" in groups:
+        cost += SATURATION_SECONDS * case.options.saturation_ratios / 3
+    if "kers" in groups:
+        cost += KERS_SECONDS_PER_CYCLE * len(case.cycles)
+    return cost + 1e-4
+
+
+def make_batches(cases: Sequence[ResolvedCase], workers: int, cases_per_task: int = 0) -> list[list[ResolvedCase]]:
+    """Group cases into tasks.
+
+    Cases sharing a variator (curve key) stay together, so the curves are computed once per
+    task (and reused across tasks on the same worker). Groups are packed into tasks of about
+    ``clip(total / (TASKS_PER_WORKER * workers), MIN_TASK_SECONDS, MAX_TASK_SECONDS)`` of
+    estimated compute; a group much larger than that is split (each part may recompute the
+    curves on another worker, which the split accounts for).
+    """
+    if not cases:
+        return []
+    groups: dict[str, list[ResolvedCase]] = {}
+    for c in cases:
+        groups.setdefault(c.curve_key, []).append(c)
+    if cases_per_task > 0:
+        flat = [c for g in groups.values() for c in g]
+        return [flat[i:i + cases_per_task] for i in range(0, len(flat), cases_per_task)]
+
+    def cost(group):
+        return sum(estimated_seconds(c, i > 0) for i, c in enumerate(group))
+
+    total = sum(cost(g) for g in groups.values())
+    target = min(max(total / (TASKS_PER_WORKER * max(workers, 1)), MIN_TASK_SECONDS), MAX_TASK_SECONDS)
+    pieces: list[tuple[float, list[ResolvedCase]]] = []
+    for g in groups.values():
+        c = cost(g)
+        parts = max(1, round(c / target)) if c > 1.5 * target else 1
+        if parts > 1:
+            size = math.ceil(len(g) / parts)
+            for i in range(0, len(g), size):
+                pieces.append((cost(g[i:i + size]), g[i:i + size]))
+        else:
+            pieces.append((c, g))
+    batches, current, current_cost = [], [], 0.0
+    for c, g in pieces:
+        if current and abs(current_cost + c - target) > abs(current_cost - target):
+            batches.append(current)
+            current, current_cost = [], 0.0
+        current = current + g
+        current_cost += c
+    if current:
+        batches.append(current)
+    return batches
+
+
+# ------------------------------------------------------------------------- cluster
+@contextlib.contextmanager
+def study_client(scheduler: str | None = None, workers: int | None = None, *, warm: bool = True):
+    """A :class:`distributed.Client` for a study.
+
+    Parameters
+    ----------
+    scheduler : str, optional
+        Address of an existing scheduler (``tcp://host:port``): used unchanged. Without it a
+        :class:`distributed.LocalCluster` is started on 127.0.0.1 only (no dashboard), with
+        ``workers`` single-threaded worker processes whose numba kernels use one thread
+        (``NUMBA_NUM_THREADS=1``), and stopped on exit.
+    workers : int, optional
+        Worker processes of the local cluster (default: the number of CPUs).
+    warm : bool
+        Load the compiled kernels on every worker before returning.
+    """
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        with Client(scheduler) as client:
+            if warm:
+                client.run(warm_up)
+            yield client
+        return
+    n = workers if workers else (os.cpu_count() or 1)
+    with LocalCluster(
+        n_workers=n,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        env={"NUMBA_NUM_THREADS": "1"},
+        silence_logs=logging.ERROR,
+    ) as cluster, Client(cluster) as client:
+        if warm:
+            client.run(warm_up)
+        yield client
+
+
+# ------------------------------------------------------------------------- progress
+@dataclass(frozen=True)
+class Progress:
+    """Progress of a study.
+
+    Attributes
+    ----------
+    done, total : int
+        Cases finished (including those reused from the store) and in all.
+    elapsed : float
+        [s]
+    remaining : float or None
+        Estimate of the time left, from the cost model scaled by the measured rate. [s]
+    """
+
+    done: int
+    total: int
+    elapsed: float
+    remaining: float | None
+
+
+class Evaluator:
+    """Evaluates resolved cases, in-process or on a Dask client, persisting each record.
+
+    Parameters
+    ----------
+    store : CaseStore
+    client : distributed.Client, optional
+        None: an in-process loop (numba may use all its threads).
+    cases_per_task : int
+        0: cost model.
+    """
+
+    def __init__(self, store: CaseStore, client=None, cases_per_task: int = 0):
+        self.store = store
+        self.client = client
+        self.cases_per_task = cases_per_task
+        self.computed = 0
+        self.tasks = 0
+
+    @property
+    def workers(self) -> int:
+        if self.client is None:
+            return 1
+        return max(len(self.client.scheduler_info(n_workers=-1)["workers"]), 1)
+
+    def run(self, cases: Sequence[ResolvedCase], on_record: Callable[[CaseRecord, float], None] | None = None) -> dict[str, CaseRecord]:
+        """Evaluate ``cases`` (distinct keys), store and return their records by key."""
+        batches = make_batches(cases, self.workers, self.cases_per_task)
+        self.tasks += len(batches)
+        out: dict[str, CaseRecord] = {}
+
+        def finish(batch, records):
+            for case, rec in zip(batch, records):
+                self.store.put(rec)
+                out[rec.key] = rec
+                self.computed += rec.status != "lost"
+                if on_record is not None:
+                    on_record(rec, estimated_seconds(case, False))
+
+        if self.client is None:
+            for batch in batches:
+                finish(batch, evaluate_batch(batch))
+            return out
+        from distributed import as_completed
+
+        futures = {}
+        for batch in batches:
+            key = "toroidal-study-" + digest([c.key for c in batch])
+            fut = self.client.submit(evaluate_batch, batch, 1, key=key, pure=False, retries=1)
+            futures[fut] = batch
+        try:
+            for fut in as_completed(list(futures)):
+                batch = futures[fut]
+                try:
+                    records = fut.result()
+                except Exception as exc:  # e.g. KilledWorker after repeated worker deaths
+                    records = [CaseRecord(c.key, "lost", {}, f"{type(exc).__name__}: {exc}") for c in batch]
+                finish(batch, records)
+        finally:
+            pending = [f for f in futures if not f.done()]
+            if pending:
+                self.client.cancel(pending)
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class StudyRun:
+    """Result of :func:`run_study`.
+
+    Attributes
+    ----------
+    study : Study
+    table : pandas.DataFrame
+        One row per case: ``case``, ``case_key``, the parameters (file keys), the metric
+        columns, ``status``, ``error``, ``warnings``, ``compute_seconds``.
+    computed : int
+        Cases computed by this run.
+    reused : int
+        Cases found in the store (``resume``).
+    tasks : int
+        Tasks submitted.
+    seconds : float
+        Wall time. [s]
+    out_dir : Path or None
+    """
+
+    study: Study
+    table: pd.DataFrame
+    computed: int
+    reused: int
+    tasks: int
+    seconds: float
+    out_dir: Path | None
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Cases by status."""
+        return self.table["status"].value_counts().to_dict()
+
+
+def build_table(study: Study, specs: Sequence[CaseSpec], keys: Sequence[str], records: dict[str, CaseRecord]) -> pd.DataFrame:
+    """The results table, one row per case in study order."""
+    columns = study.metric_columns
+    rows = []
+    for spec, key in zip(specs, keys):
+        rec = records.get(key)
+        row = {"case": spec.index, "case_key": key, **spec.parameters}
+        for c in columns:
+            row[c] = rec.values.get(c, math.nan) if rec is not None else math.nan
+        row["status"] = rec.status if rec is not None else "pending"
+        row["error"] = rec.error if rec is not None else ""
+        row["warnings"] = rec.warnings if rec is not None else ""
+        row["compute_seconds"] = rec.seconds if rec is not None else math.nan
+        rows.append(row)
+    table = pd.DataFrame(rows, columns=["case", "case_key", *study.parameter_paths, *columns, "status", "error", "warnings", "compute_seconds"])
+    for p in study.parameter_paths:  # one type per column (Parquet)
+        col = table[p]
+        if col.map(lambda v: isinstance(v, str)).any() and not col.map(lambda v: isinstance(v, str)).all():
+            table[p] = col.astype(str)
+        elif not col.map(lambda v: isinstance(v, str)).any():
+            table[p] = col.astype(float)
+    return table
+
+
+def write_tables(table: pd.DataFrame, out_dir: Path, stem: str = "results") -> None:
+    """``results.parquet`` and ``results.csv`` (each written atomically)."""
+    import io
+
+    buf = io.BytesIO()
+    table.to_parquet(buf, index=False)
+    atomic_write_bytes(out_dir / f"{stem}.parquet", buf.getvalue())
+    atomic_write_text(out_dir / f"{stem}.csv", table.to_csv(index=False))
+
+
+def _provenance(study: Study, command: str | None) -> dict:
+    import subprocess
+    import sys
+
+    try:
+        git = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
+                             cwd=Path(__file__).parent).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        git = ""
+    return {
+        "study": study.name,
+        "description": study.description,
+        "document": study.document,
+        "toroidal_version": __version__,
+        "git_commit": git,
+        "command": command or " ".join(sys.argv),
+        "study_hash": digest(study.document),
+        "metrics": list(study.metrics),
+        "cycles": list(study.cycles),
+        "parameters": study.parameter_paths,
+    }
+
+
+def resolve_all(study: Study, specs: Iterable[CaseSpec]) -> tuple[list[str], dict[str, ResolvedCase], dict[str, CaseRecord]]:
+    """Resolve every case: keys in order, resolved cases by key, ``invalid`` records by key."""
+    keys, resolved, invalid = [], {}, {}
+    for spec in specs:
+        try:
+            case = resolve_case(study, spec.parameters)
+        except Exception as exc:  # a component rejected the inputs: a recorded failure
+            key = unresolved_key(study, spec.parameters)
+            invalid[key] = CaseRecord(key, "invalid", {}, f"{type(exc).__name__}: {exc}")
+            keys.append(key)
+            continue
+        keys.append(case.key)
+        resolved.setdefault(case.key, case)
+    return keys, resolved, invalid
+
+
+def run_study(
+    study: Study,
+    out_dir: str | os.PathLike | None = None,
+    *,
+    client=None,
+    resume: bool = False,
+    progress: Callable[[Progress], None] | None = None,
+    command: str | None = None,
+) -> StudyRun:
+    """Run every case of ``study``; write the tables and the provenance into ``out_dir``.
+
+    Parameters
+    ----------
+    study : Study
+    out_dir : path, optional
+        Study directory: ``cases/<key>.json`` (one per finished case), ``results.parquet``,
+        ``results.csv``, ``study.json``. None keeps everything in memory.
+    client : distributed.Client, optional
+        Where to run; None runs the cases in a loop in this process.
+    resume : bool
+        Reuse the cases already in ``out_dir``. Without it, a directory that already holds
+        cases is refused (:class:`InputError`), so that nothing is silently mixed.
+    progress : callable, optional
+        Called with a :class:`Progress` after each finished case.
+    command : str, optional
+        Command line recorded in ``study.json``.
+
+    Returns
+    -------
+    StudyRun
+    """
+    t0 = time.perf_counter()
+    out = None if out_dir is None else Path(out_dir)
+    store = CaseStore(out)
+    if out is not None and not resume and store.keys():
+        raise InputError("--out", str(out), "a directory without finished cases, or add --resume to continue it")
+    if out is not None:
+        atomic_write_text(out / "study.json", _json(_provenance(study, command)))
+    specs = generate_cases(study)
+    keys, resolved, invalid = resolve_all(study, specs)
+    records: dict[str, CaseRecord] = dict(invalid)
+    done_keys = store.keys() if resume else set()
+    for key in list(resolved):
+        if key in done_keys:
+            rec = store.get(key)
+            if rec is not None:
+                records[key] = rec
+    todo = [c for k, c in resolved.items() if k not in records]
+    reused = sum(1 for k in resolved if k in records)
+    evaluator = Evaluator(store, client, study.options.cases_per_task)
+
+    multiplicity: dict[str, int] = {}
+    for k in keys:
+        multiplicity[k] = multiplicity.get(k, 0) + 1
+    total_cost = sum(estimated_seconds(c, False) * multiplicity[c.key] for c in todo)
+    state = {"done": sum(multiplicity[k] for k in records), "cost": 0.0}
+
+    def on_record(rec: CaseRecord, cost: float) -> None:
+        state["done"] += multiplicity.get(rec.key, 1)
+        state["cost"] += cost * multiplicity.get(rec.key, 1)
+        if progress is not None:
+            elapsed = time.perf_counter() - t0
+            rate = state["cost"] / elapsed if elapsed > 0 else 0.0
+            remaining = (total_cost - state["cost"]) / rate if rate > 0 else None
+            progress(Progress(state["done"], len(keys), elapsed, remaining))
+
+    try:
+        records.update(evaluator.run(todo, on_record))
+    finally:
+        table = build_table(study, specs, keys, records)
+        if out is not None:
+            write_tables(table, out)
+    return StudyRun(study, table, evaluator.computed, reused, evaluator.tasks, time.perf_counter() - t0, out)
+
+
+def _json(obj) -> str:
+    import json
+
+    return json.dumps(obj, indent=1, sort_keys=True, default=str)

@@ -1,0 +1,268 @@
+"""Registry of the quantities a study records for each case, and their evaluation.
+
+A metric belongs to a *group*: the members of a group come from one computation (the
+optimal-efficiency curves, the saturation torque, the operating points at the design load,
+the KERS simulation with the final-multiplier optimisation), which runs only when one of
+its metrics is asked for, and at most once per case.  The optimal-efficiency curves are
+the expensive part (forward + reverse over the ratio range, ~0.3-0.5 s with the compiled
+kernel); they are cached per resolved variator and curve settings within a process, so
+that cases that change only the flywheel or the vehicle reuse them.
+
+Column names are the metric names; per-cycle metrics get one column per cycle,
+``"<metric>.<cycle>"`` (for example ``kers_boost.ftp75``).  Values are SI; the two
+dimensional columns carry their unit in the name (``peak_hertz_pressure_pa``,
+``max_tilt_angle_deg``).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+
+from toroidal.errors import InputError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from toroidal.studies.cases import ResolvedCase
+
+__all__ = [
+    "CURVE_CACHE_SIZE",
+    "METRICS",
+    "METRIC_GROUPS",
+    "Metric",
+    "CurveSet",
+    "expand_metric_names",
+    "metric_columns",
+    "compute_metrics",
+    "curve_set",
+]
+
+#: Resolved variators whose curves are kept per process. A sweep visits its variators in
+#: order (cases are grouped by variator, see the engine), so a small cache suffices; it
+#: bounds the memory of long optimisations, where every case is a new variator.
+CURVE_CACHE_SIZE = 32
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One recorded quantity.
+
+    Attributes
+    ----------
+    name : str
+        Column name (per-cycle metrics: prefix of ``"<name>.<cycle>"``).
+    group : str
+        The computation that produces it (a key of :data:`METRIC_GROUPS`).
+    unit : str
+        SI unit, ``"-"`` for ratios and coefficients.
+    per_cycle : bool
+        One value per cycle of the study.
+    description : str
+    """
+
+    name: str
+    group: str
+    unit: str
+    per_cycle: bool
+    description: str
+
+    def columns(self, cycles) -> list[str]:
+        """Column names of this metric for the study's ``cycles``."""
+        return [f"{self.name}.{c}" for c in cycles] if self.per_cycle else [self.name]
+
+
+_M = [
+    Metric("efficiency_forward_min", "curves", "-", False, "lowest optimal efficiency over the ratio range, power A -> B (recovery)"),
+    Metric("efficiency_forward_mean", "curves", "-", False, "mean optimal efficiency over the (uniform) ratio nodes, A -> B"),
+    Metric("efficiency_forward_max", "curves", "-", False, "highest optimal efficiency over the ratio range, A -> B"),
+    Metric("efficiency_reverse_min", "curves", "-", False, "lowest optimal efficiency, power B -> A (boost)"),
+    Metric("efficiency_reverse_mean", "curves", "-", False, "mean optimal efficiency, B -> A"),
+    Metric("efficiency_reverse_max", "curves", "-", False, "highest optimal efficiency, B -> A"),
+    Metric("saturation_torque_coefficient", "saturation", "-", False,
+           "lowest saturation output torque coefficient over the saturation ratios (ends and middle of the range)"),
+    Metric("peak_hertz_pressure_pa", "pressure", "Pa", False,
+           "largest peak Hertz pressure of any contact (roller-disc, DFTV roller-roller) over the ratio nodes, at the design load"),
+    Metric("ratio_spread", "geometry", "-", False, "ratio_max / ratio_min"),
+    Metric("max_tilt_angle_deg", "geometry", "deg", False, "largest |tilt| needed for the ratio range"),
+    Metric("tilt_limit_deg", "geometry", "deg", False, "geometric tilt limit of the variator (contacts on the toroidal track)"),
+    Metric("kers_boost", "kers", "-", True, "KERS boost (eq. 17) at the optimal (or the fixed) final multiplier ratio"),
+    Metric("round_trip_efficiency", "kers", "-", True, "KERS round-trip efficiency (eq. 18) there"),
+    Metric("final_multiplier_ratio", "kers", "-", True, "final multiplier ratio tau_FM used (optimised unless fixed)"),
+]
+
+#: Metric name -> :class:`Metric`.
+METRICS: dict[str, Metric] = {m.name: m for m in _M}
+
+#: Shorthands accepted in a study file's ``metrics`` list.
+ALIASES: dict[str, tuple[str, ...]] = {
+    "all": tuple(METRICS),
+    "optimal_efficiency": tuple(m.name for m in _M if m.group == "curves"),
+    "kers": tuple(m.name for m in _M if m.group == "kers"),
+    "geometry": tuple(m.name for m in _M if m.group == "geometry"),
+}
+
+
+def expand_metric_names(names, field: str = "study.metrics") -> tuple[str, ...]:
+    """Metric names with aliases expanded, in registry order; raise for an unknown name."""
+    if isinstance(names, str) or not isinstance(names, (list, tuple)) or not names:
+        raise InputError(field, names, "a non-empty list of metric names")
+    chosen = set()
+    for i, name in enumerate(names):
+        if name in ALIASES:
+            chosen.update(ALIASES[name])
+        elif name in METRICS:
+            chosen.add(name)
+        else:
+            raise InputError(f"{field}[{i}]", name, "one of " + ", ".join([*ALIASES, *METRICS]))
+    return tuple(m for m in METRICS if m in chosen)
+
+
+def metric_columns(metrics, cycles) -> list[str]:
+    """All result columns of ``metrics`` (names) for ``cycles``."""
+    return [c for m in metrics for c in METRICS[m].columns(cycles)]
+
+
+# ------------------------------------------------------------------------- computations
+@dataclass(frozen=True, eq=False)
+class CurveSet:
+    """Optimal-efficiency curves of one variator, and their KERS form.
+
+    Attributes
+    ----------
+    forward, reverse : OptimalEfficiencyCurve
+    efficiency : VariatorEfficiency
+        The curves as the KERS uses them.
+    """
+
+    forward: object
+    reverse: object
+    efficiency: object
+
+
+def _curves(variator, ratio_nodes: int, model_options) -> CurveSet:
+    from toroidal.driveline.cvt import VariatorEfficiency
+    from toroidal.variator.curves import optimal_efficiency
+
+    low, high = variator.ratio_range
+    ratios = np.linspace(low, high, ratio_nodes)
+    forward = optimal_efficiency(variator, ratios, reverse=False, options=model_options)
+    reverse = optimal_efficiency(variator, ratios, reverse=True, options=model_options)
+    efficiency = VariatorEfficiency(
+        name=variator.name,
+        ratio=ratios,
+        forward=forward.efficiency,
+        reverse=reverse.efficiency,
+        source=f"toroidal.variator.curves.optimal_efficiency, {ratio_nodes} ratios in [{low:g}, {high:g}]",
+    )
+    return CurveSet(forward, reverse, efficiency)
+
+
+@functools.lru_cache(maxsize=CURVE_CACHE_SIZE)
+def _cached_curves(curve_key: str, variator, ratio_nodes: int, model_options) -> CurveSet:
+    return _curves(variator, ratio_nodes, model_options)
+
+
+def curve_set(case: ResolvedCase) -> CurveSet:
+    """Optimal-efficiency curves of the case's variator (cached per process by curve key)."""
+    o = case.options
+    return _cached_curves(case.curve_key, case.variator, o.ratio_nodes, o.model_options)
+
+
+def _group_curves(case, cache):
+    cs = cache.setdefault("curves", curve_set(case))
+    f, r = np.asarray(cs.forward.efficiency), np.asarray(cs.reverse.efficiency)
+    return {
+        "efficiency_forward_min": float(f.min()),
+        "efficiency_forward_mean": float(f.mean()),
+        "efficiency_forward_max": float(f.max()),
+        "efficiency_reverse_min": float(r.min()),
+        "efficiency_reverse_mean": float(r.mean()),
+        "efficiency_reverse_max": float(r.max()),
+    }
+
+
+def _group_saturation(case, cache):
+    from toroidal.variator.curves import saturation
+
+    o = case.options
+    low, high = case.variator.ratio_range
+    ratios = np.geomspace(low, high, o.saturation_ratios)  # ends and (odd count) the middle s = 1
+    sat = saturation(case.variator, ratios, options=o.model_options, bisections=o.saturation_bisections)
+    return {"saturation_torque_coefficient": float(np.min(sat.output_torque_coefficient))}
+
+
+def _group_pressure(case, cache):
+    from toroidal.variator.performance import solve_operating_point
+
+    cs = cache.setdefault("curves", curve_set(case))
+    fwd = cs.forward
+    # Hertz pressures depend on the normal load and the geometry only; the optimal input
+    # torque is a convenient steady operating point at each ratio node.
+    op = solve_operating_point(
+        case.variator, np.asarray(fwd.geometric_ratio), np.asarray(fwd.input_torque_coefficient),
+        options=case.options.model_options,
+    )
+    contacts = [op.input_contact, op.output_contact] + ([op.roller_contact] if op.roller_contact is not None else [])
+    return {"peak_hertz_pressure_pa": float(max(np.max(c.max_pressure) for c in contacts))}
+
+
+def _group_geometry(case, cache):
+    v = case.variator
+    low, high = v.ratio_range
+    return {
+        "ratio_spread": float(high / low),
+        "max_tilt_angle_deg": math.degrees(max(abs(t) for t in v.tilt_range)),
+        "tilt_limit_deg": math.degrees(v.geometric_tilt_limit),
+    }
+
+
+def _group_kers(case, cache):
+    from toroidal.cycles import get_cycle
+    from toroidal.driveline.kers_unit import KersUnit
+    from toroidal.kers.final_multiplier import optimise_final_multiplier
+    from toroidal.kers.simulate import KersProblem
+
+    cs = cache.setdefault("curves", curve_set(case))
+    kers = KersUnit(variator=cs.efficiency, flywheel=case.flywheel, final_multiplier=case.final_multiplier, clutch=case.clutch)
+    o = case.options
+    out = {}
+    for cycle in case.cycles:
+        problem = KersProblem(case.vehicle, kers, get_cycle(cycle))
+        if case.final_multiplier_fixed:
+            result = problem.run()
+        else:
+            result = optimise_final_multiplier(
+                problem, bounds=(o.final_multiplier_min, o.final_multiplier_max), grid_step=o.final_multiplier_grid_step
+            ).result
+        out[f"kers_boost.{cycle}"] = float(result.kers_boost)
+        out[f"round_trip_efficiency.{cycle}"] = float(result.round_trip_efficiency)
+        out[f"final_multiplier_ratio.{cycle}"] = float(result.final_multiplier_ratio)
+    return out
+
+
+#: Group name -> function(case, per-case cache) -> {column: value}.
+METRIC_GROUPS: dict[str, Callable] = {
+    "geometry": _group_geometry,
+    "curves": _group_curves,
+    "pressure": _group_pressure,
+    "saturation": _group_saturation,
+    "kers": _group_kers,
+}
+
+
+def compute_metrics(case: ResolvedCase) -> dict[str, float]:
+    """Every column of the case's metrics (groups run once each, curves shared)."""
+    groups = []
+    for name in case.metrics:
+        g = METRICS[name].group
+        if g not in groups:
+            groups.append(g)
+    cache: dict = {}
+    values: dict[str, float] = {}
+    for g in groups:
+        values.update(METRIC_GROUPS[g](case, cache))
+    wanted = metric_columns(case.metrics, case.cycles)
+    return {c: values[c] for c in wanted}

@@ -1,0 +1,537 @@
+"""Study files: the model, and its validation before any work starts.
+
+A study file is TOML; units live in the key names, and the base case uses the same tables
+and keys as the variator file (:mod:`toroidal.io.config`) and the vehicle file
+(:mod:`toroidal.driveline.vehicle_file`)::
+
+    [study]
+    name = "spread"                      # optional (default: the file name)
+    description = "..."                  # optional
+    cycles = ["ftp75", "ftp_mixed"]      # shipped cycle names (toroidal cycles)
+    metrics = ["all"]                    # metric names or aliases (see toroidal.studies.metrics)
+    samples = 20                         # Latin hypercube points (only with lhs parameters)
+    seed = 1                             # of the Latin hypercube
+
+    [options]                            # all optional
+    ratio_nodes = 31                     # optimal-efficiency nodes over the ratio range
+    saturation_ratios = 3                # ratios of the saturation metric (geometric spacing)
+    saturation_bisections = 20
+    quadrature = [48, 48]                # (radial, angular) order of the contact quadrature
+    final_multiplier_min = 4.0           # tau_FM search interval and grid step
+    final_multiplier_max = 60.0
+    final_multiplier_grid_step = 1.0
+    cases_per_task = 0                   # 0: chosen by the engine's cost model
+
+    [variator]                           # keys of the [variator] table of a variator file,
+    base = "dftv"                        # plus base = NAME, ratio_spread (symmetric range
+    cone_angle_deg = 43.0                # [1/sqrt(s), sqrt(s)]) and the sub-tables
+                                         # [variator.material], [variator.lubricant]
+    [vehicle]                            # tables of a vehicle file, each key optional
+    mass_kg = 1278.0                     # ([vehicle] defaults: the article's city car)
+    [flywheel]
+    inertia_kg_m2 = 0.0562
+    [final_multiplier]                   # ratio = X fixes tau_FM (otherwise optimised)
+    [clutch]
+
+    [[parameter]]                        # varied by dotted path; the grid is the product
+    path = "variator.ratio_spread"       # of all values/range parameters, times the
+    values = [3.0, 4.0, 5.0]             # Latin hypercube samples of the lhs ones
+    [[parameter]]
+    path = "flywheel.inertia_kg_m2"
+    range = { start = 0.03, stop = 0.09, num = 7 }     # or step = 0.01 (stop included)
+    [[parameter]]
+    path = "variator.aspect_ratio"
+    lhs = { low = 0.2, high = 0.4 }
+
+    [optimise]                           # toroidal optimise (see toroidal.studies.optimise)
+    metric = "kers_boost.ftp75"
+    ...
+    [plot]                               # toroidal plot-study, all optional
+    x = "variator.ratio_spread"
+    series = "variator.base"
+    metrics = ["kers_boost.ftp75", "efficiency_forward_mean"]
+
+Everything is checked by :func:`study_from_dict`: unknown tables, keys and dotted paths,
+empty or reversed ranges, unknown metrics and cycles raise :class:`InputError` naming the
+entry (``parameter[2].range``, ``study.cycles[0]``, ...). Values that a component rejects
+(a ratio spread beyond the tilt limit) are not errors of the file: such a case is recorded
+as failed.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from toroidal.driveline import vehicle_file
+from toroidal.errors import InputError
+from toroidal.io import config
+from toroidal.studies.metrics import expand_metric_names, metric_columns
+from toroidal.variator.performance import ModelOptions
+
+__all__ = [
+    "Parameter",
+    "StudyOptions",
+    "Variable",
+    "Constraint",
+    "OptimiseSpec",
+    "Study",
+    "load_study",
+    "study_from_dict",
+    "allowed_paths",
+    "DEFAULT_OPTIMISE_METRIC",
+]
+
+#: The article's headline number (section 5.3) is the FTP-75 boost.
+DEFAULT_OPTIMISE_METRIC = "kers_boost.ftp75"
+
+_TOP = ("study", "options", "variator", "vehicle", "flywheel", "final_multiplier", "clutch", "parameter", "optimise", "plot")
+_CASE_TABLES = ("variator", "vehicle", "flywheel", "final_multiplier", "clutch")
+
+
+def allowed_paths() -> dict[str, tuple[str, ...]]:
+    """Table -> keys a study may set or vary (the keys of the variator and vehicle files)."""
+    v = tuple(k for k in config._VARIATOR_KEYS) + ("base", "ratio_spread")
+    v += tuple(f"material.{k}" for k in config._MATERIAL_KEYS)
+    v += ("lubricant.name",) + tuple(f"lubricant.{k}" for k in config._LUBRICANT_KEYS)
+    return {
+        "variator": v,
+        "vehicle": tuple(vehicle_file._VEHICLE_REQUIRED) + tuple(vehicle_file._VEHICLE_OPTIONAL),
+        "flywheel": tuple(vehicle_file._FLYWHEEL),
+        "final_multiplier": tuple(vehicle_file._FINAL_MULTIPLIER),
+        "clutch": tuple(vehicle_file._CLUTCH),
+    }
+
+
+def _check_path(path: Any, field_: str) -> str:
+    if not isinstance(path, str):
+        raise InputError(field_, path, "a dotted path such as 'variator.cone_angle_deg'")
+    table, _, key = path.partition(".")
+    allowed = allowed_paths()
+    if table not in allowed or key not in allowed[table]:
+        options = ", ".join(f"{t}.{k}" for t, keys in allowed.items() for k in keys)
+        raise InputError(field_, path, f"a dotted path of the study's case, one of {options}")
+    return path
+
+
+def _number(value, field_: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise InputError(field_, value, "a finite number")
+    return float(value)
+
+
+def _integer(value, field_: str, low: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise InputError(field_, value, f"a whole number >= {low}")
+    return int(value)
+
+
+def _table(data, field_: str, keys) -> dict:
+    if not isinstance(data, dict):
+        raise InputError(field_, data, "a TOML table")
+    for k in data:
+        if k not in keys:
+            raise InputError(f"{field_}.{k}", data[k], "one of the keys " + ", ".join(keys))
+    return data
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One varied input.
+
+    Attributes
+    ----------
+    path : str
+        Dotted path in file keys (``"variator.cone_angle_deg"``).
+    kind : {"values", "range", "lhs"}
+    values : tuple
+        The values of a list or range (empty for ``lhs``).
+    low, high : float or None
+        Bounds of a Latin hypercube parameter.
+    """
+
+    path: str
+    kind: str
+    values: tuple = ()
+    low: float | None = None
+    high: float | None = None
+
+
+def _parameter(entry, i: int) -> Parameter:
+    where = f"parameter[{i}]"
+    _table(entry, where, ("path", "values", "range", "lhs"))
+    path = _check_path(entry.get("path"), f"{where}.path")
+    kinds = [k for k in ("values", "range", "lhs") if k in entry]
+    if len(kinds) != 1:
+        raise InputError(where, path, "exactly one of values = [...], range = {...} or lhs = {...}")
+    kind = kinds[0]
+    if kind == "values":
+        vals = entry["values"]
+        if not isinstance(vals, list) or not vals:
+            raise InputError(f"{where}.values", vals, "a non-empty list")
+        for j, v in enumerate(vals):
+            if not (isinstance(v, str) or (isinstance(v, (int, float)) and not isinstance(v, bool))):
+                raise InputError(f"{where}.values[{j}]", v, "a number or a string")
+        return Parameter(path, kind, tuple(vals))
+    if kind == "range":
+        r = _table(entry["range"], f"{where}.range", ("start", "stop", "num", "step"))
+        for k in ("start", "stop"):
+            if k not in r:
+                raise InputError(f"{where}.range.{k}", None, "a number (the key is required)")
+        start, stop = _number(r["start"], f"{where}.range.start"), _number(r["stop"], f"{where}.range.stop")
+        if ("num" in r) == ("step" in r):
+            raise InputError(f"{where}.range", r, "exactly one of num (points) or step")
+        if stop < start:
+            raise InputError(f"{where}.range", r, "start <= stop (the range is reversed)")
+        if "num" in r:
+            num = r["num"]
+            if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+                raise InputError(f"{where}.range.num", num, "a whole number >= 1 (the range is empty)")
+            if num > 1 and stop == start:
+                raise InputError(f"{where}.range", r, "start < stop for num > 1 (the range is empty)")
+            values = np.linspace(start, stop, num)
+        else:
+            step = _number(r["step"], f"{where}.range.step")
+            if step <= 0:
+                raise InputError(f"{where}.range.step", step, "a number > 0")
+            n = int(math.floor((stop - start) / step * (1 + 1e-12))) + 1  # stop included to round-off
+            values = start + step * np.arange(n)
+        return Parameter(path, kind, tuple(float(v) for v in values))
+    r = _table(entry["lhs"], f"{where}.lhs", ("low", "high"))
+    for k in ("low", "high"):
+        if k not in r:
+            raise InputError(f"{where}.lhs.{k}", None, "a number (the key is required)")
+    low, high = _number(r["low"], f"{where}.lhs.low"), _number(r["high"], f"{where}.lhs.high")
+    if not low < high:
+        raise InputError(f"{where}.lhs", r, "low < high (the interval is empty or reversed)")
+    return Parameter(path, kind, (), low, high)
+
+
+@dataclass(frozen=True)
+class StudyOptions:
+    """Numerical settings of the case computations (part of every case's hash, except
+    ``cases_per_task``).
+
+    Attributes
+    ----------
+    ratio_nodes : int
+        Optimal-efficiency nodes, uniform over the ratio range (31: the KERS default of
+        :data:`toroidal.driveline.cvt.DEFAULT_RATIO_NODES`).
+    saturation_ratios : int
+        Ratios of the saturation metric, geometrically spaced over the range (3: the two
+        ends, where saturation is lowest, and s = 1).
+    saturation_bisections : int
+        Bisection steps of :func:`~toroidal.variator.curves.saturation` for output-limited
+        ratios. 20 halvings of the ~25-wide log-creep bracket give 2e-5 in log creep, far
+        below the 1e-4 resolution at which t_sat (flat near saturation) is reported.
+    quadrature : (int, int)
+        (radial, angular) order of the contact quadrature (48, 48: the core's default).
+    final_multiplier_min, final_multiplier_max, final_multiplier_grid_step : float
+        Search of :func:`~toroidal.kers.final_multiplier.optimise_final_multiplier`.
+    cases_per_task : int
+        Cases per Dask task; 0 lets the engine's cost model choose.
+    """
+
+    ratio_nodes: int = 31
+    saturation_ratios: int = 3
+    saturation_bisections: int = 20
+    quadrature: tuple[int, int] = (48, 48)
+    final_multiplier_min: float = 4.0
+    final_multiplier_max: float = 60.0
+    final_multiplier_grid_step: float = 1.0
+    cases_per_task: int = 0
+
+    @property
+    def model_options(self) -> ModelOptions:
+        """Variator solver options for these settings."""
+        return ModelOptions(disc_order=tuple(self.quadrature))
+
+    def hashed(self) -> dict:
+        """The settings that change results (everything but ``cases_per_task``)."""
+        return {
+            "ratio_nodes": self.ratio_nodes,
+            "saturation_ratios": self.saturation_ratios,
+            "saturation_bisections": self.saturation_bisections,
+            "quadrature": list(self.quadrature),
+            "final_multiplier": [self.final_multiplier_min, self.final_multiplier_max, self.final_multiplier_grid_step],
+        }
+
+
+def _options(data) -> StudyOptions:
+    keys = ("ratio_nodes", "saturation_ratios", "saturation_bisections", "quadrature",
+            "final_multiplier_min", "final_multiplier_max", "final_multiplier_grid_step", "cases_per_task")
+    _table(data, "options", keys)
+    kw: dict[str, Any] = {}
+    if "ratio_nodes" in data:
+        kw["ratio_nodes"] = _integer(data["ratio_nodes"], "options.ratio_nodes", 2)
+    if "saturation_ratios" in data:
+        kw["saturation_ratios"] = _integer(data["saturation_ratios"], "options.saturation_ratios", 1)
+    if "saturation_bisections" in data:
+        kw["saturation_bisections"] = _integer(data["saturation_bisections"], "options.saturation_bisections", 1)
+    if "cases_per_task" in data:
+        kw["cases_per_task"] = _integer(data["cases_per_task"], "options.cases_per_task", 0)
+    if "quadrature" in data:
+        q = data["quadrature"]
+        if not isinstance(q, list) or len(q) != 2:
+            raise InputError("options.quadrature", q, "[radial, angular] orders, whole numbers >= 2")
+        kw["quadrature"] = (_integer(q[0], "options.quadrature[0]", 2), _integer(q[1], "options.quadrature[1]", 2))
+    for k in ("final_multiplier_min", "final_multiplier_max", "final_multiplier_grid_step"):
+        if k in data:
+            kw[k] = _number(data[k], f"options.{k}")
+            if kw[k] <= 0:
+                raise InputError(f"options.{k}", data[k], "a number > 0")
+    opts = StudyOptions(**kw)
+    if not opts.final_multiplier_min < opts.final_multiplier_max:
+        raise InputError("options.final_multiplier_max", opts.final_multiplier_max, "a number > final_multiplier_min")
+    return opts
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A continuous design variable of an optimisation: dotted path and bounds (file units)."""
+
+    path: str
+    low: float
+    high: float
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """``lower <= metric <= upper`` on a result column (either bound may be None)."""
+
+    metric: str
+    lower: float | None = None
+    upper: float | None = None
+
+    def violation(self, value: float) -> float:
+        """Relative amount by which ``value`` breaks the constraint (0 if it holds). [-]"""
+        v = 0.0
+        if self.lower is not None and value < self.lower:
+            v += (self.lower - value) / max(abs(self.lower), 1e-300)
+        if self.upper is not None and value > self.upper:
+            v += (value - self.upper) / max(abs(self.upper), 1e-300)
+        return v
+
+
+@dataclass(frozen=True)
+class OptimiseSpec:
+    """The ``[optimise]`` table.
+
+    Attributes
+    ----------
+    metric : str
+        Result column to optimise (default ``"kers_boost.ftp75"``).
+    maximise : bool
+    variables : tuple of Variable
+    constraints : tuple of Constraint
+    popsize : int
+        Population size multiplier of differential evolution (population = popsize x
+        number of variables).
+    maxiter : int
+        Most generations.
+    tol : float
+        Relative convergence tolerance of differential evolution.
+    seed : int
+    """
+
+    metric: str = DEFAULT_OPTIMISE_METRIC
+    maximise: bool = True
+    variables: tuple[Variable, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
+    popsize: int = 8
+    maxiter: int = 20
+    tol: float = 0.01
+    seed: int = 1
+
+
+def _optimise(data, columns: list[str]) -> OptimiseSpec:
+    _table(data, "optimise", ("metric", "maximise", "variable", "constraint", "popsize", "maxiter", "tol", "seed"))
+    metric = data.get("metric", DEFAULT_OPTIMISE_METRIC)
+    if metric not in columns:
+        raise InputError("optimise.metric", metric, "a result column of the study: " + ", ".join(columns))
+    maximise = data.get("maximise", True)
+    if not isinstance(maximise, bool):
+        raise InputError("optimise.maximise", maximise, "true or false")
+    entries = data.get("variable", [])
+    if not isinstance(entries, list) or not entries:
+        raise InputError("optimise.variable", entries, "one or more [[optimise.variable]] tables")
+    variables = []
+    for i, e in enumerate(entries):
+        where = f"optimise.variable[{i}]"
+        _table(e, where, ("path", "low", "high"))
+        path = _check_path(e.get("path"), f"{where}.path")
+        if path == "variator.base":
+            raise InputError(f"{where}.path", path, "a continuous (numeric) key")
+        low, high = _number(e.get("low"), f"{where}.low"), _number(e.get("high"), f"{where}.high")
+        if not low < high:
+            raise InputError(f"{where}", {"low": low, "high": high}, "low < high")
+        variables.append(Variable(path, low, high))
+    if len({v.path for v in variables}) != len(variables):
+        raise InputError("optimise.variable", [v.path for v in variables], "distinct paths")
+    constraints = []
+    for i, e in enumerate(data.get("constraint", [])):
+        where = f"optimise.constraint[{i}]"
+        _table(e, where, ("metric", "lower", "upper"))
+        if e.get("metric") not in columns:
+            raise InputError(f"{where}.metric", e.get("metric"), "a result column of the study: " + ", ".join(columns))
+        lower = _number(e["lower"], f"{where}.lower") if "lower" in e else None
+        upper = _number(e["upper"], f"{where}.upper") if "upper" in e else None
+        if lower is None and upper is None:
+            raise InputError(where, e, "a lower and/or an upper bound")
+        if lower is not None and upper is not None and lower > upper:
+            raise InputError(where, e, "lower <= upper")
+        constraints.append(Constraint(e["metric"], lower, upper))
+    kw = {}
+    for k, low in (("popsize", 1), ("maxiter", 1), ("seed", 0)):
+        if k in data:
+            kw[k] = _integer(data[k], f"optimise.{k}", low)
+    if "tol" in data:
+        kw["tol"] = _number(data["tol"], "optimise.tol")
+        if kw["tol"] <= 0:
+            raise InputError("optimise.tol", data["tol"], "a number > 0")
+    return OptimiseSpec(metric, maximise, tuple(variables), tuple(constraints), **kw)
+
+
+@dataclass(frozen=True, eq=False)
+class Study:
+    """A validated study file.
+
+    Attributes
+    ----------
+    name, description : str
+    base : dict
+        The base case in file keys: ``{"variator": {...}, "vehicle": {...}, "flywheel": {...},
+        "final_multiplier": {...}, "clutch": {...}}``.
+    cycles : tuple of str
+    metrics : tuple of str
+        Metric names (aliases expanded).
+    parameters : tuple of Parameter
+    samples, seed : int
+        Latin hypercube size and seed.
+    options : StudyOptions
+    optimise : OptimiseSpec or None
+    plot : dict
+    document : dict
+        The parsed file, for provenance.
+    """
+
+    name: str
+    description: str
+    base: dict
+    cycles: tuple[str, ...]
+    metrics: tuple[str, ...]
+    parameters: tuple[Parameter, ...] = ()
+    samples: int = 0
+    seed: int = 0
+    options: StudyOptions = field(default_factory=StudyOptions)
+    optimise: OptimiseSpec | None = None
+    plot: dict = field(default_factory=dict)
+    document: dict = field(default_factory=dict)
+
+    @property
+    def metric_columns(self) -> list[str]:
+        """Result columns of the metrics, per cycle where it applies."""
+        return metric_columns(self.metrics, self.cycles)
+
+    @property
+    def parameter_paths(self) -> list[str]:
+        return [p.path for p in self.parameters]
+
+
+def study_from_dict(data: dict, *, name: str = "study") -> Study:
+    """Validate a parsed study document (schema in the module docstring).
+
+    Raises
+    ------
+    InputError
+        Naming the offending entry; raised before any case is computed.
+    """
+    from toroidal.cycles import CYCLE_NAMES
+    from toroidal.studies.cases import resolve_case  # late: cases imports this module
+
+    if not isinstance(data, dict):
+        raise InputError("study file", data, "a TOML document")
+    for k in data:
+        if k not in _TOP:
+            raise InputError(k, data[k], "one of the top-level tables " + ", ".join(_TOP))
+    s = _table(data.get("study", {}), "study", ("name", "description", "cycles", "metrics", "samples", "seed"))
+    cycles = s.get("cycles", ["ftp75"])
+    if not isinstance(cycles, list) or not cycles:
+        raise InputError("study.cycles", cycles, "a non-empty list of cycle names")
+    for i, c in enumerate(cycles):
+        if c not in CYCLE_NAMES:
+            raise InputError(f"study.cycles[{i}]", c, "one of the shipped cycles " + ", ".join(CYCLE_NAMES))
+    if len(set(cycles)) != len(cycles):
+        raise InputError("study.cycles", cycles, "distinct cycle names")
+    metrics = expand_metric_names(s.get("metrics", ["all"]))
+    base = {}
+    for t in _CASE_TABLES:
+        table = data.get(t, {})
+        if not isinstance(table, dict):
+            raise InputError(t, table, "a TOML table")
+        for k, v in table.items():
+            if isinstance(v, dict) and t == "variator":
+                for kk in v:
+                    _check_path(f"{t}.{k}.{kk}", f"{t}.{k}.{kk}")
+            else:
+                _check_path(f"{t}.{k}", f"{t}.{k}")
+        base[t] = table
+    parameters = data.get("parameter", [])
+    if not isinstance(parameters, list):
+        raise InputError("parameter", parameters, "an array of tables [[parameter]]")
+    params = tuple(_parameter(e, i) for i, e in enumerate(parameters))
+    paths = [p.path for p in params]
+    for i, p in enumerate(paths):
+        if p in paths[:i]:
+            raise InputError(f"parameter[{i}].path", p, "a path not already varied")
+    if "variator.ratio_spread" in paths and ({"variator.ratio_min", "variator.ratio_max"} & set(paths)):
+        raise InputError("parameter", paths, "either variator.ratio_spread or variator.ratio_min/ratio_max")
+    has_lhs = any(p.kind == "lhs" for p in params)
+    samples = _integer(s.get("samples", 0), "study.samples", 0)
+    if has_lhs and samples < 1:
+        raise InputError("study.samples", samples, "a whole number >= 1 (Latin hypercube parameters are present)")
+    if samples and not has_lhs:
+        raise InputError("study.samples", samples, "0 or absent (no lhs parameter)")
+    seed = _integer(s.get("seed", 0), "study.seed", 0)
+    options = _options(data.get("options", {}))
+    plot = _table(data.get("plot", {}), "plot", ("x", "series", "metrics"))
+    study = Study(
+        name=str(s.get("name", name)),
+        description=str(s.get("description", "")),
+        base=base,
+        cycles=tuple(cycles),
+        metrics=metrics,
+        parameters=params,
+        samples=samples,
+        seed=seed,
+        options=options,
+        plot=dict(plot),
+        document=data,
+    )
+    columns = study.metric_columns
+    for i, m in enumerate(plot.get("metrics", [])):
+        if m not in columns:
+            raise InputError(f"plot.metrics[{i}]", m, "a result column: " + ", ".join(columns))
+    if "optimise" in data:
+        study = Study(**{**study.__dict__, "optimise": _optimise(data["optimise"], columns)})
+    resolve_case(study, {})  # the base case itself must be valid
+    return study
+
+
+def load_study(path: str | Path) -> Study:
+    """Read and validate a study file.
+
+    Raises
+    ------
+    FileNotFoundError, tomllib.TOMLDecodeError, InputError
+    """
+    path = Path(path)
+    with path.open("rb") as fh:
+        data = tomllib.load(fh)
+    return study_from_dict(data, name=path.stem)
+
