@@ -279,18 +279,28 @@ class Evaluator:
             return 1
         return max(len(self.client.scheduler_info(n_workers=-1)["workers"]), 1)
 
-    def run(self, cases: Sequence[ResolvedCase], on_record: Callable[[CaseRecord, float], None] | None = None) -> dict[str, CaseRecord]:
-        """Evaluate ``cases`` (distinct keys), store and return their records by key."""
+    def run(
+        self,
+        cases: Sequence[ResolvedCase],
+        on_record: Callable[[CaseRecord, float], None] | None = None,
+        into: dict[str, CaseRecord] | None = None,
+    ) -> dict[str, CaseRecord]:
+        """Evaluate ``cases`` (distinct keys), store and return their records by key.
+
+        ``into``, if given, receives each record as soon as it is stored (and is returned),
+        so that an interruption leaves it with everything finished so far.
+        """
         batches = make_batches(cases, self.workers, self.cases_per_task)
         self.tasks += len(batches)
-        out: dict[str, CaseRecord] = {}
+        out: dict[str, CaseRecord] = {} if into is None else into
 
         def finish(batch, records):
-            for case, rec in zip(batch, records):
+            for rec in records:  # persist the whole task first, then report
                 self.store.put(rec)
                 out[rec.key] = rec
                 self.computed += rec.status != "lost"
-                if on_record is not None:
+            if on_record is not None:
+                for case, rec in zip(batch, records):
                     on_record(rec, estimated_seconds(case, False))
 
         if self.client is None:
@@ -494,7 +504,7 @@ def run_study(
             progress(Progress(state["done"], len(keys), elapsed, remaining))
 
     try:
-        records.update(evaluator.run(todo, on_record))
+        evaluator.run(todo, on_record, into=records)
     finally:
         table = build_table(study, specs, keys, records)
         if out is not None:

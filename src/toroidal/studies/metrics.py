@@ -3,10 +3,10 @@
 A metric belongs to a *group*: the members of a group come from one computation (the
 optimal-efficiency curves, the saturation torque, the operating points at the design load,
 the KERS simulation with the final-multiplier optimisation), which runs only when one of
-its metrics is asked for, and at most once per case.  The optimal-efficiency curves are
-the expensive part (forward + reverse over the ratio range, ~0.3-0.5 s with the compiled
-kernel); they are cached per resolved variator and curve settings within a process, so
-that cases that change only the flywheel or the vehicle reuse them.
+its metrics is asked for, and at most once per case.  The variator-only computations
+(curves: forward + reverse over the ratio range, ~0.3-0.5 s with the compiled kernel;
+saturation; pressures) are cached per resolved variator and settings within a process, so
+that cases that change only the flywheel, the vehicle or the cycles reuse them.
 
 Column names are the metric names; per-cycle metrics get one column per cycle,
 ``"<metric>.<cycle>"`` (for example ``kers_boost.ftp75``).  Values are SI; the two
@@ -16,8 +16,8 @@ dimensional columns carry their unit in the name (``peak_hertz_pressure_pa``,
 
 from __future__ import annotations
 
-import functools
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable
 
@@ -160,15 +160,31 @@ def _curves(variator, ratio_nodes: int, model_options) -> CurveSet:
     return CurveSet(forward, reverse, efficiency)
 
 
-@functools.lru_cache(maxsize=CURVE_CACHE_SIZE)
-def _cached_curves(curve_key: str, variator, ratio_nodes: int, model_options) -> CurveSet:
-    return _curves(variator, ratio_nodes, model_options)
+#: (group, curve key, settings) -> result of a variator-only computation, least recently used last.
+_VARIATOR_CACHE: OrderedDict = OrderedDict()
+
+
+def _variator_cached(name: str, case: ResolvedCase, compute: Callable, *settings):
+    """Result of a computation that depends on the variator only, cached per process.
+
+    The curve key hashes the resolved variator and the quadrature, so cases that change
+    only the flywheel, the vehicle or the cycles hit the cache.
+    """
+    key = (name, case.curve_key, settings)
+    if key in _VARIATOR_CACHE:
+        _VARIATOR_CACHE.move_to_end(key)
+        return _VARIATOR_CACHE[key]
+    value = compute()
+    _VARIATOR_CACHE[key] = value
+    while len(_VARIATOR_CACHE) > 3 * CURVE_CACHE_SIZE:
+        _VARIATOR_CACHE.popitem(last=False)
+    return value
 
 
 def curve_set(case: ResolvedCase) -> CurveSet:
     """Optimal-efficiency curves of the case's variator (cached per process by curve key)."""
     o = case.options
-    return _cached_curves(case.curve_key, case.variator, o.ratio_nodes, o.model_options)
+    return _variator_cached("curves", case, lambda: _curves(case.variator, o.ratio_nodes, o.model_options))
 
 
 def _group_curves(case, cache):
@@ -188,25 +204,33 @@ def _group_saturation(case, cache):
     from toroidal.variator.curves import saturation
 
     o = case.options
-    low, high = case.variator.ratio_range
-    ratios = np.geomspace(low, high, o.saturation_ratios)  # ends and (odd count) the middle s = 1
-    sat = saturation(case.variator, ratios, options=o.model_options, bisections=o.saturation_bisections)
-    return {"saturation_torque_coefficient": float(np.min(sat.output_torque_coefficient))}
+
+    def compute():
+        low, high = case.variator.ratio_range
+        ratios = np.geomspace(low, high, o.saturation_ratios)  # ends and (odd count) the middle s = 1
+        sat = saturation(case.variator, ratios, options=o.model_options, bisections=o.saturation_bisections)
+        return {"saturation_torque_coefficient": float(np.min(sat.output_torque_coefficient))}
+
+    return dict(_variator_cached("saturation", case, compute, o.saturation_ratios, o.saturation_bisections))
 
 
 def _group_pressure(case, cache):
     from toroidal.variator.performance import solve_operating_point
 
     cs = cache.setdefault("curves", curve_set(case))
-    fwd = cs.forward
-    # Hertz pressures depend on the normal load and the geometry only; the optimal input
-    # torque is a convenient steady operating point at each ratio node.
-    op = solve_operating_point(
-        case.variator, np.asarray(fwd.geometric_ratio), np.asarray(fwd.input_torque_coefficient),
-        options=case.options.model_options,
-    )
-    contacts = [op.input_contact, op.output_contact] + ([op.roller_contact] if op.roller_contact is not None else [])
-    return {"peak_hertz_pressure_pa": float(max(np.max(c.max_pressure) for c in contacts))}
+
+    def compute():
+        fwd = cs.forward
+        # Hertz pressures depend on the normal load and the geometry only; the optimal input
+        # torque is a convenient steady operating point at each ratio node.
+        op = solve_operating_point(
+            case.variator, np.asarray(fwd.geometric_ratio), np.asarray(fwd.input_torque_coefficient),
+            options=case.options.model_options,
+        )
+        contacts = [op.input_contact, op.output_contact] + ([op.roller_contact] if op.roller_contact is not None else [])
+        return {"peak_hertz_pressure_pa": float(max(np.max(c.max_pressure) for c in contacts))}
+
+    return dict(_variator_cached("pressure", case, compute))
 
 
 def _group_geometry(case, cache):
