@@ -12,6 +12,7 @@ from toroidal.errors import InputError
 from toroidal.studies import generate_cases, resolve_case, study_from_dict, with_key, with_path
 from toroidal.studies.engine import resolve_all
 from toroidal.variator.presets import DFTV, SHTV
+from study_docs import cheap_document
 
 
 
@@ -31,7 +32,7 @@ def test_with_key_copies():
     assert new["variator"] == {"base": "dftv", "cone_angle_deg": 45.0} and doc == {"variator": {"base": "dftv"}}
 
 
-def test_resolution_uses_the_file_keys_in_si(cheap_document):
+def test_resolution_uses_the_file_keys_in_si():
     study = study_from_dict(cheap_document())
     case = resolve_case(study, {"variator.cone_angle_deg": 45.0, "flywheel.max_speed_rpm": 30000.0, "variator.ratio_spread": 6.0})
     assert case.variator.cone_angle == pytest.approx(math.radians(45.0), rel=1e-15)
@@ -42,7 +43,7 @@ def test_resolution_uses_the_file_keys_in_si(cheap_document):
     assert base.variator == DFTV, "base = 'dftv' without overrides is the Table 2 DFTV"
 
 
-def test_hash_depends_on_inputs_only(cheap_document):
+def test_hash_depends_on_inputs_only():
     study = study_from_dict(cheap_document())
     a = resolve_case(study, {"variator.cone_angle_deg": 43.0})
     b = resolve_case(study, {})
@@ -53,7 +54,7 @@ def test_hash_depends_on_inputs_only(cheap_document):
     assert resolve_case(coarse, {}).key != b.key, "numerical settings are part of the key"
 
 
-def test_latin_hypercube_is_stratified_and_combined_with_the_grid(cheap_document):
+def test_latin_hypercube_is_stratified_and_combined_with_the_grid():
     doc = cheap_document()
     doc["parameter"].append({"path": "variator.aspect_ratio", "lhs": {"low": 0.2, "high": 0.4}})
     doc["study"]["samples"] = 5
@@ -68,7 +69,7 @@ def test_latin_hypercube_is_stratified_and_combined_with_the_grid(cheap_document
     assert [c.parameters for c in generate_cases(study)] == [c.parameters for c in cases], "seeded"
 
 
-def test_unreachable_spread_is_a_recorded_failure_not_a_crash(cheap_document):
+def test_unreachable_spread_is_a_recorded_failure_not_a_crash():
     doc = cheap_document()
     doc["variator"] = {"base": "shtv"}
     doc["parameter"] = [{"path": "variator.ratio_spread", "values": [4.0, 12.0]}]

@@ -18,6 +18,7 @@ import pytest
 from toroidal.studies import CaseStore, run_study, study_client, study_from_dict
 from toroidal.studies.engine import make_batches, resolve_all
 from toroidal.studies import generate_cases
+from study_docs import cheap_document
 
 
 #: Columns that legitimately differ between runs (wall time).
@@ -36,7 +37,7 @@ def cluster_client():
         yield client
 
 
-def test_local_cluster_of_two_workers_gives_the_in_process_table(cheap_document, cluster_client, tmp_path):
+def test_local_cluster_of_two_workers_gives_the_in_process_table(cluster_client, tmp_path):
     study = study_from_dict(cheap_document())
     local = run_study(study, tmp_path / "local")
     dask = run_study(study, tmp_path / "dask", client=cluster_client)
@@ -49,7 +50,7 @@ def test_local_cluster_of_two_workers_gives_the_in_process_table(cheap_document,
     assert addresses and all(a.startswith("tcp://127.0.0.1:") for a in addresses), addresses
 
 
-def test_worker_killed_mid_study_leaves_every_case_exactly_once(cheap_document, cluster_client, tmp_path):
+def test_worker_killed_mid_study_leaves_every_case_exactly_once(cluster_client, tmp_path):
     doc = cheap_document(cone_angles=(38.0, 41.0, 44.0, 47.0), inertias=(0.05, 0.06, 0.07))
     doc["options"]["cases_per_task"] = 1  # 12 tasks: some are running when the worker dies
     study = study_from_dict(doc)
@@ -74,7 +75,7 @@ def test_worker_killed_mid_study_leaves_every_case_exactly_once(cheap_document, 
     cluster_client.wait_for_workers(2, timeout=60)  # the nanny restarts it for the next tests
 
 
-def test_resume_after_interruption_recomputes_nothing_finished(cheap_document, tmp_path):
+def test_resume_after_interruption_recomputes_nothing_finished(tmp_path):
     doc = cheap_document(cone_angles=(40.0, 43.0, 46.0), inertias=(0.05, 0.06))
     doc["options"]["cases_per_task"] = 2
     study = study_from_dict(doc)
@@ -133,7 +134,7 @@ def test_killed_process_resumes_without_recomputing(tmp_path):
     assert len(run.table) == 8 and run.table.case_key.is_unique and (run.table.status == "ok").all()
 
 
-def test_batches_keep_variators_together_and_cover_every_case(cheap_document):
+def test_batches_keep_variators_together_and_cover_every_case():
     doc = cheap_document(cone_angles=(38.0, 41.0, 44.0, 47.0), inertias=(0.05, 0.06, 0.07))
     study = study_from_dict(doc)
     _, resolved, _ = resolve_all(study, generate_cases(study))

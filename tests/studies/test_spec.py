@@ -9,6 +9,7 @@ import pytest
 from toroidal.cli.main import main
 from toroidal.errors import InputError
 from toroidal.studies import generate_cases, study_from_dict
+from study_docs import cheap_document
 
 
 
@@ -19,20 +20,20 @@ def _refused(doc, field_fragment):
     return info.value
 
 
-def test_cheap_study_is_valid_and_has_the_grid_product(cheap_document):
+def test_cheap_study_is_valid_and_has_the_grid_product():
     study = study_from_dict(cheap_document())
     assert len(generate_cases(study)) == 6
     assert study.metric_columns[-3:] == ["kers_boost.ftp75", "round_trip_efficiency.ftp75", "final_multiplier_ratio.ftp75"]
 
 
-def test_unknown_dotted_path_is_named(cheap_document):
+def test_unknown_dotted_path_is_named():
     doc = cheap_document()
     doc["parameter"][1]["path"] = "flywheel.inertia"  # the file key is inertia_kg_m2
     err = _refused(doc, "parameter[1].path")
     assert err.value == "flywheel.inertia"
 
 
-def test_unknown_base_key_is_named(cheap_document):
+def test_unknown_base_key_is_named():
     doc = cheap_document()
     doc["variator"]["cone_angle"] = 43.0
     _refused(doc, "variator.cone_angle")
@@ -47,13 +48,13 @@ def test_unknown_base_key_is_named(cheap_document):
         ({"start": 0.05, "stop": 0.07, "step": -0.01}, "parameter[1].range.step"),
     ],
 )
-def test_empty_or_reversed_range_is_named(cheap_document, rng, fragment):
+def test_empty_or_reversed_range_is_named(rng, fragment):
     doc = cheap_document()
     doc["parameter"][1] = {"path": "flywheel.inertia_kg_m2", "range": rng}
     _refused(doc, fragment)
 
 
-def test_reversed_lhs_interval_and_missing_samples(cheap_document):
+def test_reversed_lhs_interval_and_missing_samples():
     doc = cheap_document()
     doc["parameter"].append({"path": "variator.aspect_ratio", "lhs": {"low": 0.4, "high": 0.2}})
     _refused(doc, "parameter[2].lhs")
@@ -61,7 +62,7 @@ def test_reversed_lhs_interval_and_missing_samples(cheap_document):
     _refused(doc, "study.samples")
 
 
-def test_unknown_metric_and_cycle_are_named(cheap_document):
+def test_unknown_metric_and_cycle_are_named():
     doc = cheap_document()
     doc["study"]["metrics"] = ["kers_boost", "efficiency"]
     err = _refused(doc, "study.metrics[1]")
@@ -72,7 +73,7 @@ def test_unknown_metric_and_cycle_are_named(cheap_document):
     assert err.value == "ftp76"
 
 
-def test_unknown_table_and_optimise_metric(cheap_document):
+def test_unknown_table_and_optimise_metric():
     doc = cheap_document()
     doc["sweep"] = {}
     _refused(doc, "sweep")
@@ -95,7 +96,7 @@ def test_invalid_file_refused_by_the_cli_before_any_work(tmp_path, capsys):
     assert not out.exists(), "nothing may be started or written for an invalid study"
 
 
-def test_study_object_is_not_mutated_by_resolution(cheap_document):
+def test_study_object_is_not_mutated_by_resolution():
     from toroidal.studies import resolve_case
 
     study = study_from_dict(cheap_document())

@@ -290,3 +290,8 @@ def compute_metrics(case: ResolvedCase) -> dict[str, float]:
         values.update(METRIC_GROUPS[g](case, cache))
     wanted = metric_columns(case.metrics, case.cycles)
     return {c: values[c] for c in wanted}
+
+
+def clear_caches() -> None:
+    """Forget the cached variator-only results of this process (benchmarks, tests)."""
+    _VARIATOR_CACHE.clear()

@@ -1,14 +1,12 @@
 """Cheap studies for the engine tests: few ratio nodes, a coarse quadrature, a coarse tau_FM grid.
 
+A helper module, not a conftest.py: the top-level tests import ``conftest`` by name.
+
 These tests are about scheduling, persistence and validation, not the physics, so the
 numerical settings are as coarse as the core accepts (the physics is tested elsewhere).
 """
 
 from __future__ import annotations
-
-import copy
-
-import pytest
 
 CHEAP_OPTIONS = {"ratio_nodes": 3, "quadrature": [12, 12], "final_multiplier_grid_step": 4.0}
 
@@ -24,9 +22,3 @@ def cheap_document(cone_angles=(40.0, 46.0), inertias=(0.05, 0.06, 0.07), metric
             {"path": "flywheel.inertia_kg_m2", "values": list(inertias)},
         ],
     }
-
-
-@pytest.fixture(name="cheap_document")
-def cheap_document_fixture():
-    """The :func:`cheap_document` factory (a fresh document per call)."""
-    return lambda *a, **k: copy.deepcopy(cheap_document(*a, **k))

@@ -1,0 +1,1 @@
+"""Plots of results (matplotlib; display units here only)."""

@@ -1,0 +1,150 @@
+"""Plots of a study's results (``toroidal plot-study DIR``): PNG files into the study directory.
+
+A sweep is drawn as metric-versus-parameter lines, one line per value of the ``series``
+parameter (``[plot]`` table of the study file; otherwise the varied parameter with the most
+values is the x axis and the next one the series); failed cases are left out and counted in
+the title. An optimisation directory (with ``history.csv``) also gets its convergence history.
+Display units are chosen here (pressure in GPa, efficiencies and boosts in %).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import pandas as pd
+
+__all__ = ["PlotHandles", "plot_sweep", "plot_history", "plot_study_dir"]
+
+_PERCENT = ("efficiency_", "kers_boost", "round_trip_efficiency")
+_LABELS = {"peak_hertz_pressure_pa": ("peak Hertz pressure", "GPa", 1e-9)}
+
+
+@dataclass(frozen=True)
+class PlotHandles:
+    """Figure and axes of a study plot."""
+
+    figure: object
+    axes: tuple
+
+
+def _display(column: str):
+    if column in _LABELS:
+        return _LABELS[column]
+    if column.startswith(_PERCENT):
+        return column, "%", 100.0
+    return column, "", 1.0
+
+
+def _default_metrics(table: pd.DataFrame) -> list[str]:
+    preferred = [c for c in table.columns if c.startswith(("kers_boost.", "round_trip_efficiency."))]
+    preferred += [c for c in ("efficiency_forward_mean", "efficiency_reverse_min", "peak_hertz_pressure_pa") if c in table]
+    return preferred[:4]
+
+
+def plot_sweep(table: pd.DataFrame, *, x: str, series: str | None = None, metrics=None, title: str = "") -> PlotHandles:
+    """Metric-versus-parameter panels of a sweep table.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A study's results table.
+    x : str
+        Parameter column of the x axis.
+    series : str, optional
+        Parameter column with one line per value.
+    metrics : list of str, optional
+        Metric columns, one panel each (default: KERS boost and round trip per cycle, then
+        efficiencies and pressure, at most 4).
+    title : str
+    """
+    metrics = list(metrics) if metrics else _default_metrics(table)
+    ok = table[table.status == "ok"]
+    n = len(metrics)
+    cols = 2 if n > 1 else 1
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.6 * rows), squeeze=False)
+    groups = [(None, ok)] if series is None else list(ok.groupby(series, sort=True))
+    for ax, metric in zip(axes.flat, metrics):
+        name, unit, scale = _display(metric)
+        for value, g in groups:
+            g = g.sort_values(x)
+            label = None if series is None else f"{series.split('.')[-1]} = {value:g}" if not isinstance(value, str) else value
+            ax.plot(g[x], g[metric] * scale, marker="o", ms=3, label=label)
+        ax.set_xlabel(x)
+        ax.set_ylabel(f"{name} [{unit}]" if unit else name)
+        ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[n:]:
+        ax.set_visible(False)
+    if series is not None:
+        axes.flat[0].legend(fontsize=7)
+    failed = int((table.status != "ok").sum())
+    fig.suptitle(title + (f"  ({failed} failed case{'s' if failed != 1 else ''} not shown)" if failed else ""), fontsize=10)
+    fig.tight_layout()
+    return PlotHandles(fig, tuple(axes.flat))
+
+
+def plot_history(history: pd.DataFrame, *, metric: str, baseline: float | None = None, title: str = "") -> PlotHandles:
+    """Best feasible metric per generation of an optimisation (with the base design's value)."""
+    name, unit, scale = _display(metric)
+    fig, ax = plt.subplots(figsize=(5.2, 3.6))
+    ax.plot(history["generation"], history["best_metric"] * scale, marker="o", label="best feasible design")
+    if baseline is not None:
+        ax.axhline(baseline * scale, color="k", ls="--", lw=1, label="base design (Table 2)")
+    ax.set_xlabel("generation")
+    ax.set_ylabel(f"{name} [{unit}]" if unit else name)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return PlotHandles(fig, (ax,))
+
+
+def _choose_axes(table: pd.DataFrame, params: list[str]) -> tuple[str | None, str | None]:
+    varied = [p for p in params if p in table and table[p].nunique() > 1]
+    numeric = [p for p in varied if pd.api.types.is_numeric_dtype(table[p])]
+    if not numeric:
+        return None, None
+    x = max(numeric, key=lambda p: table[p].nunique())
+    rest = [p for p in varied if p != x]
+    return x, (rest[0] if rest else None)
+
+
+def plot_study_dir(directory) -> list[Path]:
+    """Draw the results of a study directory; returns the PNG paths written into it."""
+    from toroidal.errors import InputError
+
+    d = Path(directory)
+    if not (d / "results.parquet").exists():
+        raise InputError("dir", str(d), "a directory written by toroidal sweep or optimise (with results.parquet)")
+    table = pd.read_parquet(d / "results.parquet")
+    meta = json.loads((d / "study.json").read_text()) if (d / "study.json").exists() else {}
+    doc = meta.get("document", {})
+    plot = doc.get("plot", {})
+    name = meta.get("study", d.name)
+    written = []
+    if (d / "history.csv").exists():
+        history = pd.read_csv(d / "history.csv")
+        summary = json.loads((d / "optimum.json").read_text())
+        h = plot_history(history, metric=summary["metric"], baseline=summary["baseline_metric"],
+                         title=f"{name}: {summary['metric']} (gain {100 * summary['relative_gain']:+.2f} %)")
+        path = d / f"{name}_history.png"
+        h.figure.savefig(path, dpi=120)
+        plt.close(h.figure)
+        written.append(path)
+        return written
+    params = meta.get("parameters", [])
+    x = plot.get("x")
+    series = plot.get("series")
+    if x is None:
+        x, series = _choose_axes(table, params)
+    if x is None:
+        raise InputError("dir", str(d), "a sweep with a varied numeric parameter to plot against")
+    h = plot_sweep(table, x=x, series=series, metrics=plot.get("metrics"), title=f"{name}: {meta.get('description', '')}")
+    path = d / f"{name}.png"
+    h.figure.savefig(path, dpi=120)
+    plt.close(h.figure)
+    written.append(path)
+    return written
