@@ -20,6 +20,7 @@ COMMAND_MODULES = (
     "toroidal.cli.variator_commands",
     "toroidal.cli.kers_commands",
     "toroidal.cli.paper_commands",
+    "toroidal.cli.study_commands",
 )
 
 
