@@ -128,9 +128,10 @@ def _run_optimise(args) -> int:
 
 
 def _run_plot(args) -> int:
-    from toroidal.plotting.study import plot_study_dir
+    from toroidal.plotting.study import plot_study_output
+    from toroidal.studies.store import read_study_output
 
-    paths = plot_study_dir(args.dir)
+    paths = plot_study_output(read_study_output(args.dir), args.dir)
     for p in paths:
         print(p)
     return 0

@@ -1,4 +1,4 @@
-"""Plots of a study's results (``toroidal plot-study DIR``): PNG files into the study directory.
+"""Plots of a study's results (``toroidal plot-study DIR``).
 
 A sweep is drawn as metric-versus-parameter lines, one line per value of the ``series``
 parameter (``[plot]`` table of the study file; otherwise the varied parameter with the most
@@ -9,25 +9,26 @@ Display units are chosen here (pressure in GPa, efficiencies and boosts in %).
 
 from __future__ import annotations
 
-import json
-from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import pandas as pd
 
-__all__ = ["PlotHandles", "plot_sweep", "plot_history", "plot_study_dir"]
+from toroidal.plotting.handles import PlotHandles
+
+__all__ = ["plot_sweep", "plot_history", "plot_study_output"]
 
 _PERCENT = ("efficiency_", "kers_boost", "round_trip_efficiency")
 _LABELS = {"peak_hertz_pressure_pa": ("peak Hertz pressure", "GPa", 1e-9)}
 
 
-@dataclass(frozen=True)
-class PlotHandles:
-    """Figure and axes of a study plot."""
+def _figure(width, height):
+    """A figure with an Agg canvas and no pyplot state."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    figure: object
-    axes: tuple
+    fig = Figure(figsize=(width, height))
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def _display(column: str):
@@ -65,7 +66,8 @@ def plot_sweep(table: pd.DataFrame, *, x: str, series: str | None = None, metric
     n = len(metrics)
     cols = 2 if n > 1 else 1
     rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.6 * rows), squeeze=False)
+    fig = _figure(5.2 * cols, 3.6 * rows)
+    axes = fig.subplots(rows, cols, squeeze=False)
     groups = [(None, ok)] if series is None else list(ok.groupby(series, sort=True))
     for ax, metric in zip(axes.flat, metrics):
         name, unit, scale = _display(metric)
@@ -89,7 +91,8 @@ def plot_sweep(table: pd.DataFrame, *, x: str, series: str | None = None, metric
 def plot_history(history: pd.DataFrame, *, metric: str, baseline: float | None = None, title: str = "") -> PlotHandles:
     """Best feasible metric per generation of an optimisation (with the base design's value)."""
     name, unit, scale = _display(metric)
-    fig, ax = plt.subplots(figsize=(5.2, 3.6))
+    fig = _figure(5.2, 3.6)
+    ax = fig.subplots()
     ax.plot(history["generation"], history["best_metric"] * scale, marker="o", label="best feasible design")
     if baseline is not None:
         ax.axhline(baseline * scale, color="k", ls="--", lw=1, label="base design (Table 2)")
@@ -112,39 +115,31 @@ def _choose_axes(table: pd.DataFrame, params: list[str]) -> tuple[str | None, st
     return x, (rest[0] if rest else None)
 
 
-def plot_study_dir(directory) -> list[Path]:
-    """Draw the results of a study directory; returns the PNG paths written into it."""
+def plot_study_output(output, directory) -> list[Path]:
+    """Draw a study's results (a :class:`~toroidal.studies.store.StudyOutput`) as PNG files in ``directory``.
+
+    Returns the paths written.
+    """
     from toroidal.errors import InputError
 
     d = Path(directory)
-    if not (d / "results.parquet").exists():
-        raise InputError("dir", str(d), "a directory written by toroidal sweep or optimise (with results.parquet)")
-    table = pd.read_parquet(d / "results.parquet")
-    meta = json.loads((d / "study.json").read_text()) if (d / "study.json").exists() else {}
-    doc = meta.get("document", {})
-    plot = doc.get("plot", {})
-    name = meta.get("study", d.name)
-    written = []
-    if (d / "history.csv").exists():
-        history = pd.read_csv(d / "history.csv")
-        summary = json.loads((d / "optimum.json").read_text())
-        h = plot_history(history, metric=summary["metric"], baseline=summary["baseline_metric"],
+    name = output.meta.get("study", d.name)
+    if output.history is not None:
+        summary = output.optimum
+        h = plot_history(output.history, metric=summary["metric"], baseline=summary["baseline_metric"],
                          title=f"{name}: {summary['metric']} (gain {100 * summary['relative_gain']:+.2f} %)")
         path = d / f"{name}_history.png"
         h.figure.savefig(path, dpi=120)
-        plt.close(h.figure)
-        written.append(path)
-        return written
-    params = meta.get("parameters", [])
+        return [path]
+    plot = output.meta.get("document", {}).get("plot", {})
     x = plot.get("x")
     series = plot.get("series")
     if x is None:
-        x, series = _choose_axes(table, params)
+        x, series = _choose_axes(output.table, output.meta.get("parameters", []))
     if x is None:
         raise InputError("dir", str(d), "a sweep with a varied numeric parameter to plot against")
-    h = plot_sweep(table, x=x, series=series, metrics=plot.get("metrics"), title=f"{name}: {meta.get('description', '')}")
+    h = plot_sweep(output.table, x=x, series=series, metrics=plot.get("metrics"),
+                   title=f"{name}: {output.meta.get('description', '')}")
     path = d / f"{name}.png"
     h.figure.savefig(path, dpi=120)
-    plt.close(h.figure)
-    written.append(path)
-    return written
+    return [path]

@@ -16,7 +16,7 @@ import tempfile
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-__all__ = ["CaseRecord", "CaseStore", "atomic_write_bytes", "atomic_write_text"]
+__all__ = ["CaseRecord", "CaseStore", "StudyOutput", "atomic_write_bytes", "atomic_write_text", "read_study_output"]
 
 CASES_DIR = "cases"
 
@@ -118,3 +118,40 @@ class CaseStore:
             self._memory[record.key] = record
         else:
             atomic_write_text(self._path(record.key), record.to_json())
+
+
+@dataclass(frozen=True, eq=False)
+class StudyOutput:
+    """What ``toroidal sweep`` or ``toroidal optimise`` left in a results directory.
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        ``results.parquet``, one row per case.
+    meta : dict
+        ``study.json`` (study name, description, parameters, the study document); ``{}`` if absent.
+    history : pandas.DataFrame or None
+        ``history.csv`` of an optimisation.
+    optimum : dict or None
+        ``optimum.json`` of an optimisation.
+    """
+
+    table: object
+    meta: dict
+    history: object = None
+    optimum: dict | None = None
+
+
+def read_study_output(directory) -> StudyOutput:
+    """Read a study results directory (see :class:`StudyOutput`)."""
+    import pandas as pd
+
+    from toroidal.errors import InputError
+
+    d = Path(directory)
+    if not (d / "results.parquet").exists():
+        raise InputError("dir", str(d), "a directory written by toroidal sweep or optimise (with results.parquet)")
+    meta = json.loads((d / "study.json").read_text()) if (d / "study.json").exists() else {}
+    history = pd.read_csv(d / "history.csv") if (d / "history.csv").exists() else None
+    optimum = json.loads((d / "optimum.json").read_text()) if history is not None else None
+    return StudyOutput(pd.read_parquet(d / "results.parquet"), meta, history, optimum)
