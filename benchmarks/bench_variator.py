@@ -58,7 +58,7 @@ def main() -> None:
     print(f"compiled kernel first call (load from numba cache or compile): {time.perf_counter() - t0:.2f} s")
     rates = {}
     for backend in ("numba", "numpy"):
-        dt = best_of(lambda: ellipse_integrals(*batch, TABLE1_FLUID, backend=backend), args.repeat)
+        dt = best_of(lambda backend=backend: ellipse_integrals(*batch, TABLE1_FLUID, backend=backend), args.repeat)
         rates[backend] = n / dt
         print(f"traction kernel [{backend}]: {n / dt:,.0f} contact evaluations/s "
               f"({n * q.size / dt / 1e6:,.0f} M quadrature-node evaluations/s), batch of {n}")

@@ -2,15 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from toroidal.variator.performance import ModelOptions
 from toroidal.variator.presets import DFTV, SFTV, SHTV
-
-REFERENCE_DIR = Path(__file__).parent / "reference_data"
-REPO_ROOT = Path(__file__).resolve().parents[1]
 
 NO_BEARINGS = ModelOptions(bearing_losses=False)
 

@@ -38,5 +38,5 @@ def test_import_has_no_side_effects():
     import sys
 
     code = "import logging, toroidal, toroidal.variator.curves; assert not logging.getLogger().handlers; print('ok')"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, check=False, text=True)
     assert out.stdout.strip() == "ok", out.stderr

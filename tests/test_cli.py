@@ -3,11 +3,13 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
-from conftest import REPO_ROOT
 from toroidal.cli.main import main
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
 
 POINT_KEYS = {
     "variator", "geometric_ratio", "tilt_angle_rad", "input_torque_coefficient", "output_torque_coefficient",
@@ -106,5 +108,5 @@ def test_bad_toml_file(capsys, tmp_path):
 
 def test_console_script_subprocess():
     proc = subprocess.run([sys.executable, "-m", "toroidal.cli.main", "point", "--variator", "dftv", "--ratio", "5",
-                           "--input-torque-coefficient", "0.05"], capture_output=True, text=True)
+                           "--input-torque-coefficient", "0.05"], capture_output=True, check=False, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr and "--ratio" in proc.stderr

@@ -2,13 +2,15 @@
 
 import dataclasses
 import math
+from pathlib import Path
 
 import pytest
 
-from conftest import REPO_ROOT
 from toroidal.errors import InputError
 from toroidal.io.config import load_variator, resolve_variator, variator_from_dict
 from toroidal.variator.presets import DFTV
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
 
 EXAMPLE = REPO_ROOT / "examples" / "variator_dftv_custom.toml"
 

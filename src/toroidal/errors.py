@@ -14,11 +14,11 @@ import numpy as np
 
 __all__ = [
     "InputError",
-    "check_finite",
-    "check_positive",
-    "check_non_negative",
-    "check_in_range",
     "check_choice",
+    "check_finite",
+    "check_in_range",
+    "check_non_negative",
+    "check_positive",
 ]
 
 

@@ -66,12 +66,12 @@ def test_line_contact_identities():
 
 
 def test_film_thickness_scaling_laws():
-    args = dict(viscosity_ambient=3.25e-3, pressure_viscosity_coefficient=1.71e-8, reduced_modulus=E,
-                radius_x=0.03, ellipticity=3.0, normal_load=2e4)
+    args = {"viscosity_ambient": 3.25e-3, "pressure_viscosity_coefficient": 1.71e-8, "reduced_modulus": E,
+                "radius_x": 0.03, "ellipticity": 3.0, "normal_load": 2e4}
     h1 = hamrock_dowson_central(10.0, **args)
     h2 = hamrock_dowson_central(20.0, **args)
     assert h2 / h1 == pytest.approx(2**0.67, rel=1e-12)
-    largs = dict(viscosity_ambient=3.25e-3, pressure_viscosity_coefficient=1.71e-8, reduced_modulus=E, radius_x=0.01)
+    largs = {"viscosity_ambient": 3.25e-3, "pressure_viscosity_coefficient": 1.71e-8, "reduced_modulus": E, "radius_x": 0.01}
     assert pan_hamrock_central(20.0, load_per_length=2e6, **largs) / pan_hamrock_central(10.0, load_per_length=2e6, **largs) == pytest.approx(
         2**0.692, rel=1e-12
     )

@@ -11,16 +11,18 @@ The issue's requirement: results at the default order within 0.1 % of the conver
 """
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import REFERENCE_DIR
 from toroidal.contact.quadrature import DEFAULT_DISC_ORDER, disc_quadrature
 from toroidal.contact.traction import ellipse_integrals
 from toroidal.rheology.fluids import TABLE1_FLUID
 from toroidal.variator.performance import ModelOptions, solve_operating_point
 from toroidal.variator.presets import VARIATORS
+
+REFERENCE_DIR = Path(__file__).resolve().parents[1] / "reference_data"
 
 TOL = 1e-3  # the issue's 0.1 %
 

@@ -107,7 +107,7 @@ def test_line_traction_limits():
 
 def test_quadrature_rules_integrate_known_moments():
     q = disc_quadrature()
-    u, rho, wr = q.radial_rule(np.array([0.3, 0.8]))
+    u, _, wr = q.radial_rule(np.array([0.3, 0.8]))
     # area of the unit disc, and the Hertz profile integral 2 pi / 3
     npt.assert_allclose(wr.sum(axis=1) * q.n_angular, np.pi, rtol=1e-13)
     npt.assert_allclose((wr * u).sum(axis=1) * q.n_angular, 2 * np.pi / 3, rtol=1e-13)

@@ -103,7 +103,7 @@ def test_existing_folder_is_refused_without_force(quick_run, capsys):
 def test_cli_refusal_in_a_subprocess(quick_run):
     _, out = quick_run
     proc = subprocess.run([sys.executable, "-m", "toroidal.cli.main", "paper", "--out", str(out)],
-                          capture_output=True, text=True, timeout=60)
+                          capture_output=True, text=True, timeout=60, check=False)
     assert proc.returncode == 2
     assert proc.stderr.startswith("toroidal: error: --out") and proc.stderr.count("\n") == 1
 

@@ -15,7 +15,12 @@ import pytest
 from toroidal.driveline.cvt import DEFAULT_RATIO_NODES, VariatorEfficiency
 from toroidal.errors import InputError
 from toroidal.paper import FULL, QUICK, compute_reproduction
-from toroidal.paper.writer import EXPECTED_FILES, StagedDirectory, check_output_directory, write_paper
+from toroidal.paper.writer import (
+    EXPECTED_FILES,
+    StagedDirectory,
+    check_output_directory,
+    write_paper,
+)
 from toroidal.variator.presets import get_variator
 
 SRC = Path(__file__).resolve().parents[2] / "src" / "toroidal"
@@ -82,7 +87,12 @@ def test_full_run_kers_matches_the_kers_defaults(full_repro):
 def test_plot_functions_take_ax_and_return_handles(quick_repro):
     from matplotlib.figure import Figure
 
-    from toroidal.plotting import plot_efficiency_curves, plot_kers_bars, plot_optimal_efficiency, plot_traction_curves
+    from toroidal.plotting import (
+        plot_efficiency_curves,
+        plot_kers_bars,
+        plot_optimal_efficiency,
+        plot_traction_curves,
+    )
 
     fig = Figure()
     axes = fig.subplots(2, 2).ravel()

@@ -7,13 +7,12 @@ import math
 
 import numpy as np
 import pytest
+from study_docs import cheap_document
 
 from toroidal.errors import InputError
 from toroidal.studies import generate_cases, resolve_case, study_from_dict, with_key, with_path
 from toroidal.studies.engine import resolve_all
 from toroidal.variator.presets import DFTV, SHTV
-from study_docs import cheap_document
-
 
 
 def test_with_path_copies_and_validates():
@@ -74,7 +73,7 @@ def test_unreachable_spread_is_a_recorded_failure_not_a_crash():
     doc["variator"] = {"base": "shtv"}
     doc["parameter"] = [{"path": "variator.ratio_spread", "values": [4.0, 12.0]}]
     study = study_from_dict(doc)
-    keys, resolved, invalid = resolve_all(study, generate_cases(study))
+    _keys, resolved, invalid = resolve_all(study, generate_cases(study))
     assert len(resolved) == 1 and len(invalid) == 1
     (rec,) = invalid.values()
     # SHTV: theta = 60 deg limits the tilt to 60 deg, i.e. a symmetric spread < 11.56

@@ -14,12 +14,10 @@ import time
 
 import pandas as pd
 import pytest
-
-from toroidal.studies import CaseStore, run_study, study_client, study_from_dict
-from toroidal.studies.engine import make_batches, resolve_all
-from toroidal.studies import generate_cases
 from study_docs import cheap_document
 
+from toroidal.studies import CaseStore, generate_cases, run_study, study_client, study_from_dict
+from toroidal.studies.engine import make_batches, resolve_all
 
 #: Columns that legitimately differ between runs (wall time).
 TIMING = ["compute_seconds"]

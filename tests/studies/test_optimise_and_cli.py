@@ -6,11 +6,11 @@ import json
 import math
 
 import pandas as pd
+from study_docs import cheap_document
 
 from toroidal.cli.main import main
 from toroidal.studies import study_from_dict
 from toroidal.studies.optimise import PENALTY, optimise_study
-from study_docs import cheap_document
 
 
 def _optimise_doc():

@@ -5,12 +5,11 @@ from __future__ import annotations
 import copy
 
 import pytest
+from study_docs import cheap_document
 
 from toroidal.cli.main import main
 from toroidal.errors import InputError
 from toroidal.studies import generate_cases, study_from_dict
-from study_docs import cheap_document
-
 
 
 def _refused(doc, field_fragment):

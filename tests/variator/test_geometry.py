@@ -6,7 +6,12 @@ import numpy as np
 import numpy.testing as npt
 import pytest
 
-from toroidal.variator.geometry import geometric_ratio, input_spin_coefficient, output_spin_coefficient, tilt_angle_for_ratio
+from toroidal.variator.geometry import (
+    geometric_ratio,
+    input_spin_coefficient,
+    output_spin_coefficient,
+    tilt_angle_for_ratio,
+)
 from toroidal.variator.presets import DFTV, SFTV, SHTV
 
 

@@ -16,11 +16,11 @@ from toroidal.variator.presets import DFTV, SHTV, get_variator
 @pytest.mark.parametrize(
     "kwargs, field",
     [
-        (dict(normal_load=0.0), "normal_load"),
-        (dict(normal_load=-5.0), "normal_load"),
-        (dict(input_speed=-1.0), "input_speed"),
-        (dict(normal_load=math.nan), "normal_load"),
-        (dict(input_speed=math.inf), "input_speed"),
+        ({"normal_load": 0.0}, "normal_load"),
+        ({"normal_load": -5.0}, "normal_load"),
+        ({"input_speed": -1.0}, "input_speed"),
+        ({"normal_load": math.nan}, "normal_load"),
+        ({"input_speed": math.inf}, "input_speed"),
     ],
 )
 def test_bad_load_and_speed(kwargs, field):
@@ -45,19 +45,19 @@ def test_bad_torque(torque):
 @pytest.mark.parametrize(
     "change, field",
     [
-        (dict(cavity_radius=0.0), "cavity_radius"),
-        (dict(cavity_radius=-0.04), "cavity_radius"),
-        (dict(conformity_ratio=1.0), "conformity_ratio"),
-        (dict(conformity_ratio=1.2), "conformity_ratio"),
-        (dict(aspect_ratio=math.nan), "aspect_ratio"),
-        (dict(half_cone_angle=2.0), "half_cone_angle"),
-        (dict(rollers_per_set=3), "rollers_per_set"),
-        (dict(cavities=0), "cavities"),
-        (dict(cone_angle=None), "cone_angle"),
-        (dict(cone_angle=4.0), "cone_angle"),
-        (dict(roller_contact_length=0.0), "roller_contact_length"),
-        (dict(ratio_range=(2.0, 0.5)), "ratio_range"),
-        (dict(ratio_range=(0.1, 10.0)), "ratio_range"),
+        ({"cavity_radius": 0.0}, "cavity_radius"),
+        ({"cavity_radius": -0.04}, "cavity_radius"),
+        ({"conformity_ratio": 1.0}, "conformity_ratio"),
+        ({"conformity_ratio": 1.2}, "conformity_ratio"),
+        ({"aspect_ratio": math.nan}, "aspect_ratio"),
+        ({"half_cone_angle": 2.0}, "half_cone_angle"),
+        ({"rollers_per_set": 3}, "rollers_per_set"),
+        ({"cavities": 0}, "cavities"),
+        ({"cone_angle": None}, "cone_angle"),
+        ({"cone_angle": 4.0}, "cone_angle"),
+        ({"roller_contact_length": 0.0}, "roller_contact_length"),
+        ({"ratio_range": (2.0, 0.5)}, "ratio_range"),
+        ({"ratio_range": (0.1, 10.0)}, "ratio_range"),
     ],
 )
 def test_bad_geometry(change, field):

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from toroidal.errors import InputError
 
-__all__ = ["register", "ProgressLine"]
+__all__ = ["ProgressLine", "register"]
 
 
 class ProgressLine:

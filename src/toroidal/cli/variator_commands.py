@@ -62,7 +62,7 @@ def _setup(args):
     check_positive("--input-speed-rpm", args.input_speed_rpm)
     variator = resolve_variator(args.variator)
     options = ModelOptions(bearing_losses=not args.no_bearing_losses, spin_projection=args.spin_projection)
-    kw = dict(normal_load=args.normal_load_n, input_speed=args.input_speed_rpm * RPM, reverse=args.reverse, options=options)
+    kw = {"normal_load": args.normal_load_n, "input_speed": args.input_speed_rpm * RPM, "reverse": args.reverse, "options": options}
     return variator, kw
 
 

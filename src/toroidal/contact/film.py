@@ -15,11 +15,11 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "FILM_MODELS",
     "hamrock_dowson_central",
     "hamrock_dowson_minimum",
     "pan_hamrock_central",
     "pan_hamrock_minimum",
-    "FILM_MODELS",
 ]
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["EllipticalContact", "LineContact", "elliptical_contact", "line_contact", "HERTZ_METHODS"]
+__all__ = ["HERTZ_METHODS", "EllipticalContact", "LineContact", "elliptical_contact", "line_contact"]
 
 #: Curve fits of k(alpha_r), E(alpha_r), F(alpha_r): name -> (k, Ɛ, F) as functions of alpha_r >= 1.
 HERTZ_METHODS = {

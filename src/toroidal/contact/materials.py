@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 from toroidal.errors import check_in_range, check_positive
 
-__all__ = ["Material", "BEARING_STEEL", "reduced_modulus"]
+__all__ = ["BEARING_STEEL", "Material", "reduced_modulus"]
 
 
 def reduced_modulus(youngs_modulus_a, poisson_ratio_a, youngs_modulus_b, poisson_ratio_b):

@@ -17,8 +17,14 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["DiscQuadrature", "LineQuadrature", "disc_quadrature", "line_quadrature",
-           "DEFAULT_DISC_ORDER", "DEFAULT_LINE_ORDER"]
+__all__ = [
+    "DEFAULT_DISC_ORDER",
+    "DEFAULT_LINE_ORDER",
+    "DiscQuadrature",
+    "LineQuadrature",
+    "disc_quadrature",
+    "line_quadrature",
+]
 
 #: Default (radial, angular) order of the disc rule. Chosen by the convergence study in
 #: ``tests/contact/test_quadrature_convergence.py``: traction, spin moment, creep and

@@ -14,17 +14,19 @@ References
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 from scipy import integrate, optimize, special
 
 from toroidal.contact.hertz import EllipticalContact
 
 __all__ = [
+    "dblquad_ellipse_integrals",
     "hertz_elliptical_exact",
     "newtonian_creep_force",
     "newtonian_spin_moment",
     "saturated_traction_coefficient",
-    "dblquad_ellipse_integrals",
 ]
 
 
@@ -137,7 +139,7 @@ def dblquad_ellipse_integrals(
     out = []
     for which in range(4):
         total = 0.0
-        for lo, hi in zip(splits[:-1], splits[1:]):
+        for lo, hi in itertools.pairwise(splits):
             val, _ = integrate.dblquad(component(which), lo, hi, 0.0, 2.0 * np.pi, epsabs=epsabs, epsrel=epsrel)
             total += val
         out.append(total)

@@ -32,8 +32,8 @@ from toroidal.contact.quadrature import LineQuadrature, disc_quadrature, line_qu
 
 __all__ = [
     "BACKENDS",
-    "default_backend",
     "EllipseIntegrals",
+    "default_backend",
     "ellipse_integrals",
     "line_traction",
 ]

@@ -48,7 +48,7 @@ from toroidal.variator.bearings import Bearing
 from toroidal.variator.components import Variator
 from toroidal.variator.presets import VARIATOR_NAMES, get_variator
 
-__all__ = ["load_variator", "variator_from_dict", "resolve_variator"]
+__all__ = ["load_variator", "resolve_variator", "variator_from_dict"]
 
 _MM = 1e-3
 _DEG = math.pi / 180.0
@@ -99,9 +99,9 @@ _BEARING_KEYS = {
 def _convert(table: dict, keys: dict, where: str, required=()) -> dict:
     if not isinstance(table, dict):
         raise InputError(where, table, "a TOML table")
-    for key in table:
+    for key, value in table.items():
         if key not in keys:
-            raise InputError(f"{where}.{key}", table[key], "one of the keys " + ", ".join(keys))
+            raise InputError(f"{where}.{key}", value, "one of the keys " + ", ".join(keys))
     for key in required:
         if key not in table:
             raise InputError(f"{where}.{key}", None, "a value (the key is required)")
@@ -120,9 +120,9 @@ def _convert(table: dict, keys: dict, where: str, required=()) -> dict:
 def variator_from_dict(data: dict[str, Any]) -> Variator:
     """Build a :class:`Variator` from a parsed TOML document (schema in the module docstring)."""
     allowed = {"base", "variator", "material", "lubricant", "bearing"}
-    for key in data:
+    for key, value in data.items():
         if key not in allowed:
-            raise InputError(key, data[key], "one of the top-level keys/tables " + ", ".join(sorted(allowed)))
+            raise InputError(key, value, "one of the top-level keys/tables " + ", ".join(sorted(allowed)))
     base = data.get("base")
     if base is not None and base not in VARIATOR_NAMES:
         raise InputError("base", base, "one of " + ", ".join(VARIATOR_NAMES))

@@ -8,7 +8,7 @@ import numpy as np
 
 from toroidal.variator.results import ContactResult, OperatingPoint
 
-__all__ = ["operating_point_record", "json_ready"]
+__all__ = ["json_ready", "operating_point_record"]
 
 
 def json_ready(obj):

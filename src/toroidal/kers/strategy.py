@@ -114,7 +114,7 @@ class GreedyChargeSustaining:
                 return KersCommand(
                     demand_torque * self.recovery_fraction, max(required_ratio, limits.min_ratio)
                 )
-        elif demand_torque > 0.0:
+        elif demand_torque > 0.0:  # noqa: SIM102 - kept parallel to the recovery branch above
             if flywheel_speed > limits.min_flywheel_speed and required_ratio >= limits.min_ratio:
                 return KersCommand(
                     demand_torque * self.boost_fraction, min(required_ratio, limits.max_ratio)

@@ -28,11 +28,16 @@ from toroidal.paper.assumptions import Assumption, article_assumptions
 from toroidal.paper.provenance import Provenance, collect_provenance
 from toroidal.paper.settings import FULL, PaperSettings
 from toroidal.paper.validation import ValidationRow, validation_rows
-from toroidal.variator.curves import OptimalEfficiencyCurve, TractionCurve, optimal_efficiency, traction_curve
+from toroidal.variator.curves import (
+    OptimalEfficiencyCurve,
+    TractionCurve,
+    optimal_efficiency,
+    traction_curve,
+)
 from toroidal.variator.performance import OperatingPoint, solve_operating_point
 from toroidal.variator.presets import get_variator
 
-__all__ = ["Reproduction", "KersCase", "ProgressCallback", "compute_reproduction", "SPIN_CHECK_TORQUES"]
+__all__ = ["SPIN_CHECK_TORQUES", "KersCase", "ProgressCallback", "Reproduction", "compute_reproduction"]
 
 #: Input torque coefficients at which the DFTV spin at unit ratio is checked (target 1). [-]
 SPIN_CHECK_TORQUES = (0.02, 0.05, 0.08)
@@ -228,7 +233,7 @@ def compute_reproduction(
             progress(done, total, label)
         done += 1
 
-    kw = dict(normal_load=settings.normal_load, input_speed=settings.input_speed, options=settings.options)
+    kw = {"normal_load": settings.normal_load, "input_speed": settings.input_speed, "options": settings.options}
 
     t = time.perf_counter()
     curves: dict[tuple[str, float], TractionCurve] = {}

@@ -22,7 +22,7 @@ from toroidal.kers import stepper
 from toroidal.kers.simulate import MAX_PERIODS, SPEED_TOLERANCE
 from toroidal.variator.presets import get_variator
 
-__all__ = ["Provenance", "collect_provenance", "git_commit", "SCHEMA"]
+__all__ = ["SCHEMA", "Provenance", "collect_provenance", "git_commit"]
 
 #: Identifier of the layout of ``results.json``; bumped on incompatible changes.
 SCHEMA = "toroidal.paper/1"

@@ -13,7 +13,7 @@ from collections.abc import Mapping
 
 from toroidal.paper.validation import ARTICLE_BOOST
 
-__all__ = ["report_blocks", "render_markdown", "render_html", "validation_table", "assumptions_table", "readme_section", "FIGURE_FILES"]
+__all__ = ["FIGURE_FILES", "assumptions_table", "readme_section", "render_html", "render_markdown", "report_blocks", "validation_table"]
 
 #: Figure file stems and captions, in report order.
 FIGURE_FILES = {
@@ -109,11 +109,11 @@ def _settings_rows(repro):
         ["optimal-efficiency curves", f"{s.ratio_nodes} ratios uniform in 0.5-2, forward and reverse (also the KERS curves)"],
         ["model options", f"bearing losses {o.bearing_losses}, spin projection {o.spin_projection}, film {o.film}, Hertz {o.hertz_method}"],
         ["quadrature", f"ellipse {o.disc_order[0]} × {o.disc_order[1]} (radial × angular), line {o.line_order}"],
-        ["vehicle", f"{v.name}: m = {v.mass:g} kg, C_dA = {v.drag_area:g} m², f_r = {v.rolling_coefficient:g}, R_w = {v.wheel_radius:g} m, "
-                    f"τ_FR = {v.final_drive_ratio:g}, η_FR = {v.final_drive_efficiency:g}"],
+        ["vehicle", (f"{v.name}: m = {v.mass:g} kg, C_dA = {v.drag_area:g} m², f_r = {v.rolling_coefficient:g}, R_w = {v.wheel_radius:g} m, "
+                    f"τ_FR = {v.final_drive_ratio:g}, η_FR = {v.final_drive_efficiency:g}")],
         ["flywheel", f"J = {fw.inertia:g} kg m², {fw.min_speed:.5g}-{fw.max_speed:.5g} rad/s, spin loss {fw.spin_loss_at_max_speed:g} W"],
-        ["final multiplier", f"η_FM = {setup.final_multiplier.efficiency:g}; τ_FM searched in {s.final_multiplier_bounds[0]:g}-"
-                             f"{s.final_multiplier_bounds[1]:g}, grid {s.final_multiplier_grid_step:g}, refined to {s.final_multiplier_xtol:g}"],
+        ["final multiplier", (f"η_FM = {setup.final_multiplier.efficiency:g}; τ_FM searched in {s.final_multiplier_bounds[0]:g}-"
+                             f"{s.final_multiplier_bounds[1]:g}, grid {s.final_multiplier_grid_step:g}, refined to {s.final_multiplier_xtol:g}")],
         ["everything else", "results.json → provenance.parameters (every parameter, SI units)"],
     ]
 
@@ -123,17 +123,17 @@ def report_blocks(repro, files: list[str]) -> list[tuple]:
     summary = repro.validation_summary()
     blocks: list[tuple] = [("h", 1, "Reproduction of Bottiglione et al. (2013), Advances in Tribology, doi:10.1155/2013/918387")]
     if repro.settings.quick:
-        blocks.append(("p", "QUICK RUN (--quick): coarse settings (fewer curve points, a coarser ratio grid, a coarser "
-                            "final-multiplier search). For tests and a first look; the numbers are not the reproduction."))
+        blocks.append(("p", ("QUICK RUN (--quick): coarse settings (fewer curve points, a coarser ratio grid, a coarser "
+                            "final-multiplier search). For tests and a first look; the numbers are not the reproduction.")))
     blocks += [
-        ("p", "Mechanical hybrid KERS based on toroidal traction drives: Figs. 4-7 of the article, the optimal final "
+        ("p", ("Mechanical hybrid KERS based on toroidal traction drives: Figs. 4-7 of the article, the optimal final "
               "multiplier ratios, and the validation against the article's statements (MODEL.md §3.1), computed by "
-              "`toroidal paper` from the package defaults."),
+              "`toroidal paper` from the package defaults.")),
         ("h", 2, "Provenance"),
         ("table", ["", ""], _provenance_rows(repro)),
         ("h", 2, "Validation (MODEL.md §3.1)"),
-        ("p", f"{summary['pass']} checks pass, {summary['fail']} fail, {summary['given']} are data given by the article "
-              "(inputs of the model, reported but not pass/fail-ed). The criteria are those of the project's article-target tests."),
+        ("p", (f"{summary['pass']} checks pass, {summary['fail']} fail, {summary['given']} are data given by the article "
+              "(inputs of the model, reported but not pass/fail-ed). The criteria are those of the project's article-target tests.")),
         ("table", *validation_table(repro)),
         ("h", 3, "Rows that fail"),
     ]
@@ -227,11 +227,11 @@ def readme_section(repro, *, figure_dir: str = "docs/figures/") -> str:
     lines = [
         "## Reproduction of the article",
         "",
-        "`toroidal paper --out results` recomputes Figs. 4-7 of the article, the optimal final multiplier "
+        ("`toroidal paper --out results` recomputes Figs. 4-7 of the article, the optimal final multiplier "
         "ratios and the validation below, and writes figures (PNG, SVG), the data behind them (CSV), "
         "`results.json` (with provenance: version, commit, command line, every parameter) and a report "
         "(`report.md`, self-contained `report.html`). `--quick` uses coarse settings (tests); an existing "
-        "folder is refused unless `--force`; an interrupted run leaves nothing behind.",
+        "folder is refused unless `--force`; an interrupted run leaves nothing behind."),
         "",
         f"![Fig. 6]({figure_dir}fig6.png)",
         "",

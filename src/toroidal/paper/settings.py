@@ -17,7 +17,7 @@ from toroidal.kers.final_multiplier import GRID_STEP, RATIO_BOUNDS, RATIO_XTOL
 from toroidal.kers.strategy import GreedyChargeSustaining
 from toroidal.variator.performance import DEFAULT_INPUT_SPEED, DEFAULT_NORMAL_LOAD, ModelOptions
 
-__all__ = ["PaperSettings", "FULL", "QUICK", "ARTICLE_VARIATORS", "ARTICLE_CYCLES"]
+__all__ = ["ARTICLE_CYCLES", "ARTICLE_VARIATORS", "FULL", "QUICK", "PaperSettings"]
 
 #: The article's variators, in the order of its figures' legends.
 ARTICLE_VARIATORS = ("dftv", "shtv", "sftv")

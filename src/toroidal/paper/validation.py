@@ -17,7 +17,7 @@ import numpy as np
 
 from toroidal.variator.presets import get_variator
 
-__all__ = ["ValidationRow", "validation_rows", "ARTICLE_BOOST", "STATUSES"]
+__all__ = ["ARTICLE_BOOST", "STATUSES", "ValidationRow", "validation_rows"]
 
 STATUSES = ("pass", "fail", "given")
 

@@ -31,7 +31,7 @@ from toroidal.errors import InputError
 from toroidal.paper.report import render_html, render_markdown, report_blocks
 from toroidal.paper.validation import ARTICLE_BOOST
 
-__all__ = ["StagedDirectory", "check_output_directory", "write_reproduction", "write_paper", "FIGURES", "EXPECTED_FILES"]
+__all__ = ["EXPECTED_FILES", "FIGURES", "StagedDirectory", "check_output_directory", "write_paper", "write_reproduction"]
 
 #: Figure stems written (PNG and SVG each).
 FIGURES = ("fig4", "fig5", "fig6", "fig7")

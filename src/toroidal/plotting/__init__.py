@@ -8,7 +8,11 @@ Import this package only where matplotlib is wanted: the library does not import
 from toroidal.plotting.handles import PlotHandles
 from toroidal.plotting.kers import plot_kers_bars
 from toroidal.plotting.paper_figures import figure_4, figure_5, figure_6, figure_7
-from toroidal.plotting.variator import plot_efficiency_curves, plot_optimal_efficiency, plot_traction_curves
+from toroidal.plotting.variator import (
+    plot_efficiency_curves,
+    plot_optimal_efficiency,
+    plot_traction_curves,
+)
 
 __all__ = [
     "PlotHandles",

@@ -10,12 +10,16 @@ from typing import TYPE_CHECKING
 
 from toroidal.plotting.handles import PlotHandles
 from toroidal.plotting.kers import plot_kers_bars
-from toroidal.plotting.variator import plot_efficiency_curves, plot_optimal_efficiency, plot_traction_curves
+from toroidal.plotting.variator import (
+    plot_efficiency_curves,
+    plot_optimal_efficiency,
+    plot_traction_curves,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from toroidal.paper import Reproduction
 
-__all__ = ["figure_4", "figure_5", "figure_6", "figure_7", "FIG4_COLOURS", "CYCLE_LABELS"]
+__all__ = ["CYCLE_LABELS", "FIG4_COLOURS", "figure_4", "figure_5", "figure_6", "figure_7"]
 
 #: Fig. 4 colours as in the article's caption (MODEL.md §5 item 16): 0.5 black, 1 blue, 2 red.
 FIG4_COLOURS = {0.5: "black", 1.0: "tab:blue", 2.0: "tab:red"}
@@ -95,7 +99,7 @@ def figure_7(repro: Reproduction, *, article=None) -> PlotHandles:
     fig = _figure(11.0, 4.5)
     ax_a, ax_b = fig.subplots(1, 2)
     s = repro.settings
-    kw = dict(cycles=s.cycles, variators=s.variators, cycle_labels=CYCLE_LABELS)
+    kw = {"cycles": s.cycles, "variators": s.variators, "cycle_labels": CYCLE_LABELS}
     a = plot_kers_bars(repro.kers, metric="kers_boost", ax=ax_a, article=article, **kw)
     b = plot_kers_bars(repro.kers, metric="round_trip_efficiency", ax=ax_b, **kw)
     ax_a.set_title("(a) KERS boost")

@@ -15,7 +15,7 @@ import pandas as pd
 
 from toroidal.plotting.handles import PlotHandles
 
-__all__ = ["plot_sweep", "plot_history", "plot_study_output"]
+__all__ = ["plot_history", "plot_study_output", "plot_sweep"]
 
 _PERCENT = ("efficiency_", "kers_boost", "round_trip_efficiency")
 _LABELS = {"peak_hertz_pressure_pa": ("peak Hertz pressure", "GPa", 1e-9)}

@@ -8,7 +8,7 @@ import numpy as np
 
 from toroidal.plotting.handles import PlotHandles, new_axes
 
-__all__ = ["plot_traction_curves", "plot_efficiency_curves", "plot_optimal_efficiency", "VARIATOR_COLOURS"]
+__all__ = ["VARIATOR_COLOURS", "plot_efficiency_curves", "plot_optimal_efficiency", "plot_traction_curves"]
 
 #: Colours of the three article variators.
 VARIATOR_COLOURS = {"dftv": "tab:blue", "shtv": "tab:green", "sftv": "tab:red"}

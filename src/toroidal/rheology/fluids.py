@@ -8,7 +8,7 @@ from toroidal.errors import InputError, check_choice, check_non_negative, check_
 from toroidal.rheology.shear import bair_winer_shear_stress, limiting_shear_stress
 from toroidal.rheology.viscosity import roelands_pressure_viscosity_coefficient, roelands_viscosity
 
-__all__ = ["Lubricant", "TABLE1_FLUID", "LUBRICANTS", "get_lubricant"]
+__all__ = ["LUBRICANTS", "TABLE1_FLUID", "Lubricant", "get_lubricant"]
 
 
 @dataclass(frozen=True)

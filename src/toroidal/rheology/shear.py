@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["limiting_shear_stress", "bair_winer_shear_stress"]
+__all__ = ["bair_winer_shear_stress", "limiting_shear_stress"]
 
 
 def limiting_shear_stress(pressure, limiting_shear_stress_ambient, limiting_shear_stress_slope):

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["roelands_viscosity", "roelands_pressure_viscosity_coefficient"]
+__all__ = ["roelands_pressure_viscosity_coefficient", "roelands_viscosity"]
 
 
 def roelands_viscosity(pressure, viscosity_ambient, pole_viscosity, pole_pressure, roelands_index):

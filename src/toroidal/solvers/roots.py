@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import elementwise
 
-__all__ = ["RootResult", "find_roots", "find_roots_near", "ROOT_XATOL", "ROOT_FATOL", "ROOT_MAXITER"]
+__all__ = ["ROOT_FATOL", "ROOT_MAXITER", "ROOT_XATOL", "RootResult", "find_roots", "find_roots_near"]
 
 #: Absolute tolerance on the solver variable. The variators solve in a log-creep
 #: variable (:func:`toroidal.variator.performance.creep_from_log`), where 1e-10 is a
@@ -67,7 +67,7 @@ def find_roots(residual, lower, upper, *, args=(), xatol=ROOT_XATOL, fatol=ROOT_
         residual,
         (lower, upper),
         args=args,
-        tolerances=dict(xatol=xatol, xrtol=0.0, fatol=fatol, frtol=0.0),
+        tolerances={"xatol": xatol, "xrtol": 0.0, "fatol": fatol, "frtol": 0.0},
         maxiter=maxiter,
     )
     x = np.where(res.status == -1, np.nan, res.x)

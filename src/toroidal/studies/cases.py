@@ -32,7 +32,7 @@ from toroidal.studies.paths import with_key
 from toroidal.studies.spec import Study, StudyOptions
 from toroidal.variator.components import Variator
 
-__all__ = ["CaseSpec", "ResolvedCase", "generate_cases", "resolve_case", "canonical", "digest"]
+__all__ = ["CaseSpec", "ResolvedCase", "canonical", "digest", "generate_cases", "resolve_case"]
 
 #: Characters of the hex SHA-256 kept as the case key (80 bits: no collision in any study).
 KEY_LENGTH = 20
@@ -200,8 +200,8 @@ def resolve_case(study: Study, overrides: dict[str, Any]) -> ResolvedCase:
     clutch = Clutch(**vehicle_file._fields("clutch", doc.get("clutch", {}), {}, vehicle_file._CLUTCH))
     fixed = "ratio" in fm_fields
     o = study.options
-    parts = dict(variator=variator, vehicle=vehicle, flywheel=flywheel, final_multiplier=final_multiplier, clutch=clutch,
-                 final_multiplier_fixed=fixed, cycles=study.cycles, metrics=study.metrics)
+    parts = {"variator": variator, "vehicle": vehicle, "flywheel": flywheel, "final_multiplier": final_multiplier, "clutch": clutch,
+                 "final_multiplier_fixed": fixed, "cycles": study.cycles, "metrics": study.metrics}
     key = digest({**parts, "options": o.hashed(), "version": __version__})
     curve_key = digest({"variator": variator, "ratio_nodes": o.ratio_nodes, "quadrature": list(o.quadrature),
                         "version": __version__})

@@ -17,15 +17,22 @@ import math
 import os
 import time
 import warnings
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterable, Sequence
 
 import pandas as pd
 
 from toroidal import __version__
 from toroidal.errors import InputError
-from toroidal.studies.cases import CaseSpec, ResolvedCase, digest, generate_cases, resolve_case, unresolved_key
+from toroidal.studies.cases import (
+    CaseSpec,
+    ResolvedCase,
+    digest,
+    generate_cases,
+    resolve_case,
+    unresolved_key,
+)
 from toroidal.studies.metrics import compute_metrics
 from toroidal.studies.spec import Study
 from toroidal.studies.store import CaseRecord, CaseStore, atomic_write_bytes, atomic_write_text
@@ -34,14 +41,14 @@ __all__ = [
     "CURVE_SECONDS",
     "KERS_SECONDS_PER_CYCLE",
     "MIN_TASK_SECONDS",
+    "Evaluator",
     "Progress",
     "StudyRun",
-    "evaluate_case",
     "evaluate_batch",
+    "evaluate_case",
     "make_batches",
-    "study_client",
     "run_study",
-    "Evaluator",
+    "study_client",
 ]
 
 logger = logging.getLogger(__name__)
@@ -81,7 +88,7 @@ def evaluate_case(case: ResolvedCase) -> CaseRecord:
         warnings.simplefilter("always")
         try:
             values, status, error = compute_metrics(case), "ok", ""
-        except Exception as exc:  # a failing case is recorded, it never stops the study
+        except Exception as exc:  # noqa: BLE001 - a failing case is recorded, it never stops the study
             values, status, error = {}, "failed", f"{type(exc).__name__}: {exc}"
     text = "; ".join(sorted({f"{w.category.__name__}: {w.message}" for w in caught}))
     return CaseRecord(case.key, status, values, error, text, time.perf_counter() - t0)
@@ -319,7 +326,7 @@ class Evaluator:
                 batch = futures[fut]
                 try:
                     records = fut.result()
-                except Exception as exc:  # e.g. KilledWorker after repeated worker deaths
+                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after repeated worker deaths
                     records = [CaseRecord(c.key, "lost", {}, f"{type(exc).__name__}: {exc}") for c in batch]
                 finish(batch, records)
         finally:
@@ -403,7 +410,7 @@ def _provenance(study: Study, command: str | None) -> dict:
     import sys
 
     try:
-        git = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
+        git = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5, check=False,
                              cwd=Path(__file__).parent).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         git = ""
@@ -427,7 +434,7 @@ def resolve_all(study: Study, specs: Iterable[CaseSpec]) -> tuple[list[str], dic
     for spec in specs:
         try:
             case = resolve_case(study, spec.parameters)
-        except Exception as exc:  # a component rejected the inputs: a recorded failure
+        except Exception as exc:  # noqa: BLE001 - a component rejected the inputs: a recorded failure
             key = unresolved_key(study, spec.parameters)
             invalid[key] = CaseRecord(key, "invalid", {}, f"{type(exc).__name__}: {exc}")
             keys.append(key)

@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,12 +33,12 @@ __all__ = [
     "CURVE_CACHE_SIZE",
     "METRICS",
     "METRIC_GROUPS",
-    "Metric",
     "CurveSet",
-    "expand_metric_names",
-    "metric_columns",
+    "Metric",
     "compute_metrics",
     "curve_set",
+    "expand_metric_names",
+    "metric_columns",
 ]
 
 #: Resolved variators whose curves are kept per process. A sweep visits its variators in

@@ -154,7 +154,7 @@ class _Problem:
         try:
             case = resolve_case(self.study, overrides)
             return case.key, case
-        except Exception as exc:  # rejected by a component: infeasible design
+        except Exception as exc:  # noqa: BLE001 - rejected by a component: infeasible design
             key = unresolved_key(self.study, overrides)
             self.records.setdefault(key, CaseRecord(key, "invalid", {}, f"{type(exc).__name__}: {exc}"))
             return key, None
@@ -270,7 +270,7 @@ def optimise_study(
         return None, math.nan, math.nan
 
     def de_callback(intermediate_result):
-        _, m, obj = best_so_far()
+        _, m, _ = best_so_far()
         rec = GenerationRecord(len(history) + 1, m, float(intermediate_result.fun), float(getattr(intermediate_result, "convergence", math.nan)),
                                len(problem.order))
         history.append(rec)
@@ -292,7 +292,7 @@ def optimise_study(
         init="latinhypercube",
     )
     (opt_key,) = problem.evaluate([res.x])
-    best_key, best_metric, _ = best_so_far()
+    best_key, _, _ = best_so_far()
     if best_key is not None and problem.objective_of(best_key) < problem.objective_of(opt_key):
         opt_key = best_key  # DE returns the best of its final population; keep the best seen
     opt_metric = problem.metric(opt_key)

@@ -16,7 +16,7 @@ from typing import Any
 
 from toroidal.errors import InputError
 
-__all__ = ["get_path", "with_path", "get_key", "with_key", "split_path"]
+__all__ = ["get_key", "get_path", "split_path", "with_key", "with_path"]
 
 
 def split_path(path: str) -> list[str]:

@@ -75,16 +75,16 @@ from toroidal.studies.metrics import expand_metric_names, metric_columns
 from toroidal.variator.performance import ModelOptions
 
 __all__ = [
-    "Parameter",
-    "StudyOptions",
-    "Variable",
+    "DEFAULT_OPTIMISE_METRIC",
     "Constraint",
     "OptimiseSpec",
+    "Parameter",
     "Study",
+    "StudyOptions",
+    "Variable",
+    "allowed_paths",
     "load_study",
     "study_from_dict",
-    "allowed_paths",
-    "DEFAULT_OPTIMISE_METRIC",
 ]
 
 #: The article's headline number (section 5.3) is the FTP-75 boost.
@@ -199,7 +199,7 @@ def _parameter(entry, i: int) -> Parameter:
             step = _number(r["step"], f"{where}.range.step")
             if step <= 0:
                 raise InputError(f"{where}.range.step", step, "a number > 0")
-            n = int(math.floor((stop - start) / step * (1 + 1e-12))) + 1  # stop included to round-off
+            n = math.floor((stop - start) / step * (1 + 1e-12)) + 1  # stop included to round-off
             values = start + step * np.arange(n)
         return Parameter(path, kind, tuple(float(v) for v in values))
     r = _table(entry["lhs"], f"{where}.lhs", ("low", "high"))
@@ -456,9 +456,9 @@ def study_from_dict(data: dict, *, name: str = "study") -> Study:
 
     if not isinstance(data, dict):
         raise InputError("study file", data, "a TOML document")
-    for k in data:
+    for k, value in data.items():
         if k not in _TOP:
-            raise InputError(k, data[k], "one of the top-level tables " + ", ".join(_TOP))
+            raise InputError(k, value, "one of the top-level tables " + ", ".join(_TOP))
     s = _table(data.get("study", {}), "study", ("name", "description", "cycles", "metrics", "samples", "seed"))
     cycles = s.get("cycles", ["ftp75"])
     if not isinstance(cycles, list) or not cycles:

@@ -28,13 +28,13 @@ from toroidal.variator.performance import (
 )
 
 __all__ = [
+    "MIN_INPUT_TORQUE_COEFFICIENT",
+    "OptimalEfficiencyCurve",
     "Saturation",
     "TractionCurve",
-    "OptimalEfficiencyCurve",
+    "optimal_efficiency",
     "saturation",
     "traction_curve",
-    "optimal_efficiency",
-    "MIN_INPUT_TORQUE_COEFFICIENT",
 ]
 
 #: Lower end of the optimal-efficiency search over t_in (MODEL.md §1.11). [-]
@@ -172,7 +172,7 @@ class OptimalEfficiencyCurve:
 
 
 def _kw(normal_load, input_speed, reverse, options):
-    return dict(normal_load=normal_load, input_speed=input_speed, reverse=reverse, options=options or ModelOptions())
+    return {"normal_load": normal_load, "input_speed": input_speed, "reverse": reverse, "options": options or ModelOptions()}
 
 
 def saturation(
@@ -343,7 +343,7 @@ def optimal_efficiency(
             negative_efficiency,
             (z1[sel], z2[sel], z3[sel]),
             args=(sel,),
-            tolerances=dict(xatol=OPTIMUM_XATOL, xrtol=0.0, fatol=0.0, frtol=0.0),
+            tolerances={"xatol": OPTIMUM_XATOL, "xrtol": 0.0, "fatol": 0.0, "frtol": 0.0},
         )
         z_opt[sel] = np.where(res.success, res.x, z2[sel])
     op = operating_point_from_input_creep(variator, ratio, creep_from_log(z_opt), **kw)

@@ -18,11 +18,11 @@ import numpy as np
 
 __all__ = [
     "contact_radius",
-    "geometric_ratio",
     "disc_rolling_curvature",
-    "tilt_angle_for_ratio",
+    "geometric_ratio",
     "input_spin_coefficient",
     "output_spin_coefficient",
+    "tilt_angle_for_ratio",
 ]
 
 

@@ -34,26 +34,35 @@ import numpy as np
 
 from toroidal.contact.film import FILM_MODELS
 from toroidal.contact.hertz import HERTZ_METHODS, elliptical_contact, line_contact
-from toroidal.contact.quadrature import DEFAULT_DISC_ORDER, DEFAULT_LINE_ORDER, disc_quadrature, line_quadrature
+from toroidal.contact.quadrature import (
+    DEFAULT_DISC_ORDER,
+    DEFAULT_LINE_ORDER,
+    disc_quadrature,
+    line_quadrature,
+)
 from toroidal.contact.traction import ellipse_integrals, line_traction
 from toroidal.errors import check_choice, check_finite, check_positive
 from toroidal.solvers.roots import find_roots, find_roots_near
 from toroidal.variator.components import Variator
-from toroidal.variator.geometry import contact_radius, input_spin_coefficient, output_spin_coefficient
+from toroidal.variator.geometry import (
+    contact_radius,
+    input_spin_coefficient,
+    output_spin_coefficient,
+)
 from toroidal.variator.results import ContactResult, OperatingPoint
 
 __all__ = [
-    "ModelOptions",
-    "ContactResult",
-    "OperatingPoint",
-    "solve_operating_point",
-    "operating_point_from_input_creep",
-    "creep_from_log",
-    "log_from_creep",
-    "DEFAULT_NORMAL_LOAD",
-    "DEFAULT_INPUT_SPEED",
     "CREEP_FLOOR",
     "CREEP_MAX",
+    "DEFAULT_INPUT_SPEED",
+    "DEFAULT_NORMAL_LOAD",
+    "ContactResult",
+    "ModelOptions",
+    "OperatingPoint",
+    "creep_from_log",
+    "log_from_creep",
+    "operating_point_from_input_creep",
+    "solve_operating_point",
 ]
 
 #: Normal load of each roller–disc contact used for Figs. 4-6 of [A]. [N]
@@ -178,7 +187,7 @@ class _Problem:
         mu = -res.force_x / self.normal_load
         chi = -res.spin_moment / (self.normal_load * r1)
         t_in = mu + chi * np.sin(self.psi_in[idx])
-        return dict(mu=mu, chi=chi, t=t_in, spin=spin, res=res)
+        return {"mu": mu, "chi": chi, "t": t_in, "spin": spin, "res": res}
 
     def output_state(self, idx, creep, roller_surface_speed):
         """Output contact at creep ``creep`` with roller surface speed ``omega_2' r_2``."""
@@ -190,7 +199,7 @@ class _Problem:
         res = ellipse_integrals(a, b, p, h, creep * roller_surface_speed, -spin * w3, v.lubricant, self.quadrature)
         mu = res.force_x / self.normal_load
         chi = -res.spin_moment / (self.normal_load * r3)
-        return dict(mu=mu, chi=chi, spin=spin, w3=w3, res=res)
+        return {"mu": mu, "chi": chi, "spin": spin, "w3": w3, "res": res}
 
     def line_state(self, idx, slip, roller_surface_speed):
         """Roller–roller contact at slip ``1 - s_c``; ``roller_surface_speed`` = omega_2 r_2."""

@@ -8,7 +8,7 @@ from toroidal.errors import check_choice
 from toroidal.variator.bearings import Bearing
 from toroidal.variator.components import Variator
 
-__all__ = ["SHTV", "SFTV", "DFTV", "VARIATORS", "VARIATOR_NAMES", "get_variator"]
+__all__ = ["DFTV", "SFTV", "SHTV", "VARIATORS", "VARIATOR_NAMES", "get_variator"]
 
 _TABLE2 = "Bottiglione et al., Adv. Tribol. 2013, Table 2, doi:10.1155/2013/918387"
 _BEARINGS = "bearings: MODEL.md §1.9 calibrated default [P][V], SKF General Catalogue 5000 E (2003) coefficients"
