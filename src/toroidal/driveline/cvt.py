@@ -9,7 +9,7 @@ the same ratio :math:`s_r = \\omega_B / \\omega_A`, and interpolates linearly in
 
 The curves of the article's three variators come from the physics core
 (:func:`toroidal.variator.curves.optimal_efficiency`) and are computed once per variator per
-process (:func:`functools.lru_cache`).
+process (:func:`functools.lru_cache`, bounded).
 """
 
 from __future__ import annotations
@@ -146,7 +146,12 @@ class VariatorEfficiency:
         )
 
 
-@functools.cache
+#: Most variators whose curves are kept (about 1 kB each; a design study or optimisation
+#: visits many geometries, so the cache is bounded).
+_CURVE_CACHE_SIZE = 256
+
+
+@functools.lru_cache(maxsize=_CURVE_CACHE_SIZE)
 def _cached_from_variator(variator, n_ratios: int) -> VariatorEfficiency:
     from toroidal.variator.curves import optimal_efficiency
 

@@ -47,7 +47,7 @@ from toroidal.driveline.kers_unit import KersUnit
 from toroidal.driveline.vehicle import CITY_CAR, Vehicle
 from toroidal.errors import InputError
 
-__all__ = ["DrivelineSetup", "default_setup", "load_driveline_toml"]
+__all__ = ["FILE_KEYS", "DrivelineSetup", "city_car_table", "default_setup", "driveline_from_dict", "load_driveline_toml"]
 
 # key in the file -> (field of the component, factor to SI); None factor = string
 _VEHICLE_REQUIRED = {
@@ -78,6 +78,13 @@ _FINAL_MULTIPLIER = {
 }
 _CLUTCH = {"torque_capacity_n_m": ("torque_capacity", 1.0), "source": ("source", None)}
 _TABLES = ("vehicle", "flywheel", "final_multiplier", "clutch")
+#: The keys each table accepts (for tools that build or check such documents, e.g. studies).
+FILE_KEYS = {
+    "vehicle": (*_VEHICLE_REQUIRED, *_VEHICLE_OPTIONAL),
+    "flywheel": tuple(_FLYWHEEL),
+    "final_multiplier": tuple(_FINAL_MULTIPLIER),
+    "clutch": tuple(_CLUTCH),
+}
 
 
 @dataclass(frozen=True)
@@ -143,6 +150,43 @@ def _fields(table: str, data: dict, required: dict, optional: dict) -> dict:
     }
 
 
+def city_car_table() -> dict:
+    """The article's city car (:data:`~toroidal.driveline.vehicle.CITY_CAR`) as a ``[vehicle]`` table."""
+    table = {}
+    for key, (name, factor) in {**_VEHICLE_REQUIRED, **_VEHICLE_OPTIONAL}.items():
+        value = getattr(CITY_CAR, name)
+        table[key] = value if factor is None else value / factor
+    return table
+
+
+def driveline_from_dict(data: dict, *, name: str = "vehicle", source: str = "") -> DrivelineSetup:
+    """A :class:`DrivelineSetup` from a parsed document with the layout of the module docstring.
+
+    ``name`` and ``source`` are used where ``[vehicle]`` gives none.
+    """
+    for table in data:
+        if table not in _TABLES:
+            raise InputError(
+                f"[{table}]", "table", "one of the tables " + ", ".join(f"[{t}]" for t in _TABLES)
+            )
+    if "vehicle" not in data:
+        raise InputError("[vehicle]", "missing", "a required table")
+    vehicle_fields = _fields("vehicle", data["vehicle"], _VEHICLE_REQUIRED, _VEHICLE_OPTIONAL)
+    vehicle_fields.setdefault("name", name)
+    vehicle_fields.setdefault("source", source)
+    flywheel = Flywheel(**_fields("flywheel", data.get("flywheel", {}), {}, _FLYWHEEL))
+    multiplier_fields = _fields(
+        "final_multiplier", data.get("final_multiplier", {}), {}, _FINAL_MULTIPLIER
+    )
+    return DrivelineSetup(
+        vehicle=Vehicle(**vehicle_fields),
+        flywheel=flywheel,
+        final_multiplier=FinalMultiplier(**multiplier_fields),
+        clutch=Clutch(**_fields("clutch", data.get("clutch", {}), {}, _CLUTCH)),
+        final_multiplier_ratio_fixed="ratio" in multiplier_fields,
+    )
+
+
 def load_driveline_toml(path: str | os.PathLike) -> DrivelineSetup:
     """Read a vehicle (and optional KERS hardware) from a TOML file; layout in the module docstring.
 
@@ -156,24 +200,4 @@ def load_driveline_toml(path: str | os.PathLike) -> DrivelineSetup:
     path = Path(path)
     with path.open("rb") as stream:
         data = tomllib.load(stream)
-    for table in data:
-        if table not in _TABLES:
-            raise InputError(
-                f"[{table}]", "table", "one of the tables " + ", ".join(f"[{t}]" for t in _TABLES)
-            )
-    if "vehicle" not in data:
-        raise InputError("[vehicle]", "missing", "a required table")
-    vehicle_fields = _fields("vehicle", data["vehicle"], _VEHICLE_REQUIRED, _VEHICLE_OPTIONAL)
-    vehicle_fields.setdefault("name", path.stem)
-    vehicle_fields.setdefault("source", str(path))
-    flywheel = Flywheel(**_fields("flywheel", data.get("flywheel", {}), {}, _FLYWHEEL))
-    multiplier_fields = _fields(
-        "final_multiplier", data.get("final_multiplier", {}), {}, _FINAL_MULTIPLIER
-    )
-    return DrivelineSetup(
-        vehicle=Vehicle(**vehicle_fields),
-        flywheel=flywheel,
-        final_multiplier=FinalMultiplier(**multiplier_fields),
-        clutch=Clutch(**_fields("clutch", data.get("clutch", {}), {}, _CLUTCH)),
-        final_multiplier_ratio_fixed="ratio" in multiplier_fields,
-    )
+    return driveline_from_dict(data, name=path.stem, source=str(path))

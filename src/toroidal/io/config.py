@@ -48,7 +48,7 @@ from toroidal.variator.bearings import Bearing
 from toroidal.variator.components import Variator
 from toroidal.variator.presets import VARIATOR_NAMES, get_variator
 
-__all__ = ["load_variator", "resolve_variator", "variator_from_dict"]
+__all__ = ["VARIATOR_FILE_KEYS", "load_variator", "resolve_variator", "variator_from_dict"]
 
 _MM = 1e-3
 _DEG = math.pi / 180.0
@@ -93,6 +93,13 @@ _BEARING_KEYS = {
     "load_factor": ("load_factor", 1.0),
     "friction_coefficient": ("friction_coefficient", 1.0),
     "bore_mm": ("bore", _MM),
+}
+#: The keys each table of a variator file accepts (for tools that build such documents).
+VARIATOR_FILE_KEYS = {
+    "variator": tuple(_VARIATOR_KEYS),
+    "material": tuple(_MATERIAL_KEYS),
+    "lubricant": ("name", *_LUBRICANT_KEYS),
+    "bearing": tuple(_BEARING_KEYS),
 }
 
 

@@ -25,7 +25,7 @@ from toroidal.driveline import vehicle_file
 from toroidal.driveline.clutch import Clutch
 from toroidal.driveline.flywheel import Flywheel
 from toroidal.driveline.gears import FinalMultiplier
-from toroidal.driveline.vehicle import CITY_CAR, Vehicle
+from toroidal.driveline.vehicle import Vehicle
 from toroidal.errors import InputError
 from toroidal.io.config import variator_from_dict
 from toroidal.studies.paths import with_key
@@ -168,15 +168,6 @@ def _variator_document(table: dict) -> dict:
     return doc
 
 
-def _city_car_table() -> dict:
-    """The article's city car in vehicle-file keys (defaults of ``[vehicle]``)."""
-    table = {}
-    for key, (name, factor) in {**vehicle_file._VEHICLE_REQUIRED, **vehicle_file._VEHICLE_OPTIONAL}.items():
-        value = getattr(CITY_CAR, name)
-        table[key] = value if factor is None else value / factor
-    return table
-
-
 def resolve_case(study: Study, overrides: dict[str, Any]) -> ResolvedCase:
     """Build the SI components of the base case with ``overrides`` (dotted file keys).
 
@@ -192,13 +183,12 @@ def resolve_case(study: Study, overrides: dict[str, Any]) -> ResolvedCase:
     if "base" not in var_table and not var_table:
         var_table["base"] = "dftv"
     variator = variator_from_dict(_variator_document(var_table))
-    vehicle = Vehicle(**vehicle_file._fields("vehicle", {**_city_car_table(), **doc.get("vehicle", {})},
-                                              vehicle_file._VEHICLE_REQUIRED, vehicle_file._VEHICLE_OPTIONAL))
-    flywheel = Flywheel(**vehicle_file._fields("flywheel", doc.get("flywheel", {}), {}, vehicle_file._FLYWHEEL))
-    fm_fields = vehicle_file._fields("final_multiplier", doc.get("final_multiplier", {}), {}, vehicle_file._FINAL_MULTIPLIER)
-    final_multiplier = FinalMultiplier(**fm_fields)
-    clutch = Clutch(**vehicle_file._fields("clutch", doc.get("clutch", {}), {}, vehicle_file._CLUTCH))
-    fixed = "ratio" in fm_fields
+    setup = vehicle_file.driveline_from_dict(
+        {"vehicle": {**vehicle_file.city_car_table(), **doc.get("vehicle", {})},
+         **{t: doc[t] for t in ("flywheel", "final_multiplier", "clutch") if t in doc}}
+    )
+    vehicle, flywheel, final_multiplier, clutch = setup.vehicle, setup.flywheel, setup.final_multiplier, setup.clutch
+    fixed = setup.final_multiplier_ratio_fixed
     o = study.options
     parts = {"variator": variator, "vehicle": vehicle, "flywheel": flywheel, "final_multiplier": final_multiplier, "clutch": clutch,
                  "final_multiplier_fixed": fixed, "cycles": study.cycles, "metrics": study.metrics}

@@ -96,16 +96,11 @@ _CASE_TABLES = ("variator", "vehicle", "flywheel", "final_multiplier", "clutch")
 
 def allowed_paths() -> dict[str, tuple[str, ...]]:
     """Table -> keys a study may set or vary (the keys of the variator and vehicle files)."""
-    v = tuple(k for k in config._VARIATOR_KEYS) + ("base", "ratio_spread")
-    v += tuple(f"material.{k}" for k in config._MATERIAL_KEYS)
-    v += ("lubricant.name",) + tuple(f"lubricant.{k}" for k in config._LUBRICANT_KEYS)
-    return {
-        "variator": v,
-        "vehicle": tuple(vehicle_file._VEHICLE_REQUIRED) + tuple(vehicle_file._VEHICLE_OPTIONAL),
-        "flywheel": tuple(vehicle_file._FLYWHEEL),
-        "final_multiplier": tuple(vehicle_file._FINAL_MULTIPLIER),
-        "clutch": tuple(vehicle_file._CLUTCH),
-    }
+    keys = config.VARIATOR_FILE_KEYS
+    v = (*keys["variator"], "base", "ratio_spread")
+    v += tuple(f"material.{k}" for k in keys["material"])
+    v += tuple(f"lubricant.{k}" for k in keys["lubricant"])
+    return {"variator": v, **vehicle_file.FILE_KEYS}
 
 
 def _check_path(path: Any, field_: str) -> str:

@@ -183,7 +183,7 @@ def saturation(
     input_speed: float = DEFAULT_INPUT_SPEED,
     reverse: bool = False,
     options: ModelOptions | None = None,
-    bisections: int = 40,
+    bisections: int = 20,
 ) -> Saturation:
     """Saturation (largest transmissible) torque coefficients at the given ratios.
 
@@ -199,8 +199,10 @@ def saturation(
     normal_load, input_speed, reverse, options
         As :func:`~toroidal.variator.performance.solve_operating_point`.
     bisections : int
-        Bisection steps in the log-creep variable for output-limited ratios (40 steps
-        resolve the input creep to ~1e-10 relative).
+        Bisection steps in the log-creep variable for output-limited ratios. 20 steps
+        narrow the ~29 units of log creep to 3e-5 (the input creep to 3e-5 relative); the
+        input torque is flat there (d t_in / d ln Cr < 0.01 near saturation), so the
+        saturation torque is resolved to ~1e-7.
 
     Returns
     -------
