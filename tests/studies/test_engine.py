@@ -17,7 +17,8 @@ import pytest
 from study_docs import cheap_document
 
 from toroidal.studies import CaseStore, generate_cases, run_study, study_client, study_from_dict
-from toroidal.studies.engine import make_batches, resolve_all
+from toroidal.studies.batching import make_batches
+from toroidal.studies.engine import resolve_all
 
 #: Columns that legitimately differ between runs (wall time).
 TIMING = ["compute_seconds"]

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import contextlib
 import logging
-import math
 import os
 import time
 import warnings
@@ -23,8 +22,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from toroidal import __version__
 from toroidal.errors import InputError
+from toroidal.studies.batching import estimated_seconds, make_batches
 from toroidal.studies.cases import (
     CaseSpec,
     ResolvedCase,
@@ -35,45 +34,21 @@ from toroidal.studies.cases import (
 )
 from toroidal.studies.metrics import compute_metrics
 from toroidal.studies.spec import Study
-from toroidal.studies.store import CaseRecord, CaseStore, atomic_write_bytes, atomic_write_text
+from toroidal.studies.store import CaseRecord, CaseStore, atomic_write_text
+from toroidal.studies.tables import build_table, study_provenance, to_json, write_tables
 
 __all__ = [
-    "CURVE_SECONDS",
-    "KERS_SECONDS_PER_CYCLE",
-    "MIN_TASK_SECONDS",
     "Evaluator",
     "Progress",
     "StudyRun",
     "evaluate_batch",
     "evaluate_case",
-    "make_batches",
     "run_study",
     "study_client",
 ]
 
 logger = logging.getLogger(__name__)
 
-#: Cost model of a case, for grouping cases into tasks and for the time-left estimate.
-#: Forward + reverse optimal-efficiency curves at 31 nodes: 0.3-0.5 s with the compiled
-#: kernel on one thread (benchmarks/bench_variator.py). [s]
-CURVE_SECONDS = 0.5
-#: Operating points at the ratio nodes for the peak pressure: one batched solve. [s]
-PRESSURE_SECONDS = 0.1
-#: Saturation at 3 ratios with bisection for the output-limited ones. [s]
-SATURATION_SECONDS = 0.5
-#: Final-multiplier optimisation: ~70 periodic simulations of FTP-75 with the compiled
-#: stepper, plus the KERS set-up; 20-25 ms measured per case and cycle. [s]
-KERS_SECONDS_PER_CYCLE = 0.02
-#: Shortest task: Dask's per-task cost (scheduling, pickling the cases and records, one
-#: network round trip, the driver's atomic writes) measured ~5-10 ms on loopback
-#: (benchmarks/bench_studies.py); 0.4 s of compute keeps it at 1-3 %, under the 5 % budget
-#: with a margin for a noisy machine. [s]
-MIN_TASK_SECONDS = 0.4
-#: Longest task when there is much work: bounds the work lost with a killed worker and keeps
-#: the progress display moving. [s]
-MAX_TASK_SECONDS = 10.0
-#: Tasks per worker aimed at, for load balance at the end of a study.
-TASKS_PER_WORKER = 4
 
 
 # ------------------------------------------------------------------------- evaluation
@@ -135,69 +110,6 @@ def warm_up() -> str:
 
     KersProblem(CITY_CAR, KersUnit(VariatorEfficiency.synthetic()), get_cycle("ftp75")).kers_boost(21.0)
     return str(os.getpid())
-
-
-# ------------------------------------------------------------------------- batching
-def estimated_seconds(case: ResolvedCase, curves_cached: bool) -> float:
-    """Cost-model estimate of one case's compute time. [s]"""
-    from toroidal.studies.metrics import METRICS
-
-    groups = {METRICS[m].group for m in case.metrics}
-    cost = 0.0
-    if groups & {"curves", "pressure", "kers"} and not curves_cached:
-        cost += CURVE_SECONDS * case.options.ratio_nodes / 31
-    if "pressure" in groups:
-        cost += PRESSURE_SECONDS
-    if "saturation" in groups:
-        cost += SATURATION_SECONDS * case.options.saturation_ratios / 3
-    if "kers" in groups:
-        cost += KERS_SECONDS_PER_CYCLE * len(case.cycles)
-    return cost + 1e-4
-
-
-def make_batches(cases: Sequence[ResolvedCase], workers: int, cases_per_task: int = 0) -> list[list[ResolvedCase]]:
-    """Group cases into tasks.
-
-    Cases sharing a variator (curve key) stay together, so the curves are computed once per
-    task (and reused across tasks on the same worker). Groups are packed into tasks of about
-    ``clip(total / (TASKS_PER_WORKER * workers), MIN_TASK_SECONDS, MAX_TASK_SECONDS)`` of
-    estimated compute; a group much larger than that is split (each part may recompute the
-    curves on another worker, which the split accounts for).
-    """
-    if not cases:
-        return []
-    groups: dict[str, list[ResolvedCase]] = {}
-    for c in cases:
-        groups.setdefault(c.curve_key, []).append(c)
-    if cases_per_task > 0:
-        flat = [c for g in groups.values() for c in g]
-        return [flat[i:i + cases_per_task] for i in range(0, len(flat), cases_per_task)]
-
-    def cost(group):
-        return sum(estimated_seconds(c, i > 0) for i, c in enumerate(group))
-
-    total = sum(cost(g) for g in groups.values())
-    target = min(max(total / (TASKS_PER_WORKER * max(workers, 1)), MIN_TASK_SECONDS), MAX_TASK_SECONDS)
-    pieces: list[tuple[float, list[ResolvedCase]]] = []
-    for g in groups.values():
-        c = cost(g)
-        parts = max(1, round(c / target)) if c > 1.5 * target else 1
-        if parts > 1:
-            size = math.ceil(len(g) / parts)
-            for i in range(0, len(g), size):
-                pieces.append((cost(g[i:i + size]), g[i:i + size]))
-        else:
-            pieces.append((c, g))
-    batches, current, current_cost = [], [], 0.0
-    for c, g in pieces:
-        if current and abs(current_cost + c - target) > abs(current_cost - target):
-            batches.append(current)
-            current, current_cost = [], 0.0
-        current = current + g
-        current_cost += c
-    if current:
-        batches.append(current)
-    return batches
 
 
 # ------------------------------------------------------------------------- cluster
@@ -371,63 +283,6 @@ class StudyRun:
         return self.table["status"].value_counts().to_dict()
 
 
-def build_table(study: Study, specs: Sequence[CaseSpec], keys: Sequence[str], records: dict[str, CaseRecord]) -> pd.DataFrame:
-    """The results table, one row per case in study order."""
-    columns = study.metric_columns
-    rows = []
-    for spec, key in zip(specs, keys):
-        rec = records.get(key)
-        row = {"case": spec.index, "case_key": key, **spec.parameters}
-        for c in columns:
-            row[c] = rec.values.get(c, math.nan) if rec is not None else math.nan
-        row["status"] = rec.status if rec is not None else "pending"
-        row["error"] = rec.error if rec is not None else ""
-        row["warnings"] = rec.warnings if rec is not None else ""
-        row["compute_seconds"] = rec.seconds if rec is not None else math.nan
-        rows.append(row)
-    table = pd.DataFrame(rows, columns=["case", "case_key", *study.parameter_paths, *columns, "status", "error", "warnings", "compute_seconds"])
-    for p in study.parameter_paths:  # one type per column (Parquet)
-        col = table[p]
-        if col.map(lambda v: isinstance(v, str)).any() and not col.map(lambda v: isinstance(v, str)).all():
-            table[p] = col.astype(str)
-        elif not col.map(lambda v: isinstance(v, str)).any():
-            table[p] = col.astype(float)
-    return table
-
-
-def write_tables(table: pd.DataFrame, out_dir: Path, stem: str = "results") -> None:
-    """``results.parquet`` and ``results.csv`` (each written atomically)."""
-    import io
-
-    buf = io.BytesIO()
-    table.to_parquet(buf, index=False)
-    atomic_write_bytes(out_dir / f"{stem}.parquet", buf.getvalue())
-    atomic_write_text(out_dir / f"{stem}.csv", table.to_csv(index=False))
-
-
-def _provenance(study: Study, command: str | None) -> dict:
-    import subprocess
-    import sys
-
-    try:
-        git = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5, check=False,
-                             cwd=Path(__file__).parent).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        git = ""
-    return {
-        "study": study.name,
-        "description": study.description,
-        "document": study.document,
-        "toroidal_version": __version__,
-        "git_commit": git,
-        "command": command or " ".join(sys.argv),
-        "study_hash": digest(study.document),
-        "metrics": list(study.metrics),
-        "cycles": list(study.cycles),
-        "parameters": study.parameter_paths,
-    }
-
-
 def resolve_all(study: Study, specs: Iterable[CaseSpec]) -> tuple[list[str], dict[str, ResolvedCase], dict[str, CaseRecord]]:
     """Resolve every case: keys in order, resolved cases by key, ``invalid`` records by key."""
     keys, resolved, invalid = [], {}, {}
@@ -481,7 +336,7 @@ def run_study(
     if out is not None and not resume and store.keys():
         raise InputError("--out", str(out), "a directory without finished cases, or add --resume to continue it")
     if out is not None:
-        atomic_write_text(out / "study.json", _json(_provenance(study, command)))
+        atomic_write_text(out / "study.json", to_json(study_provenance(study, command)))
     specs = generate_cases(study)
     keys, resolved, invalid = resolve_all(study, specs)
     records: dict[str, CaseRecord] = dict(invalid)
@@ -517,9 +372,3 @@ def run_study(
         if out is not None:
             write_tables(table, out)
     return StudyRun(study, table, evaluator.computed, reused, evaluator.tasks, time.perf_counter() - t0, out)
-
-
-def _json(obj) -> str:
-    import json
-
-    return json.dumps(obj, indent=1, sort_keys=True, default=str)

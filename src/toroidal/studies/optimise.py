@@ -27,9 +27,10 @@ from scipy.optimize import differential_evolution
 
 from toroidal.errors import InputError
 from toroidal.studies.cases import CaseSpec, resolve_case, unresolved_key
-from toroidal.studies.engine import Evaluator, _json, _provenance, build_table, write_tables
+from toroidal.studies.engine import Evaluator
 from toroidal.studies.spec import Study
 from toroidal.studies.store import CaseRecord, CaseStore, atomic_write_text
+from toroidal.studies.tables import build_table, study_provenance, to_json, write_tables
 
 __all__ = ["PENALTY", "GenerationRecord", "OptimisationResult", "optimise_study"]
 
@@ -252,7 +253,7 @@ def optimise_study(
     if out is not None and not resume and store.keys():
         raise InputError("--out", str(out), "a directory without finished cases, or add --resume")
     if out is not None:
-        atomic_write_text(out / "study.json", _json(_provenance(study, command)))
+        atomic_write_text(out / "study.json", to_json(study_provenance(study, command)))
     evaluator = Evaluator(store, client, study.options.cases_per_task)
     problem = _Problem(study, evaluator)
 
@@ -325,7 +326,7 @@ def optimise_study(
     if out is not None:
         write_tables(table, out)
         atomic_write_text(out / "history.csv", pd.DataFrame([h.__dict__ for h in history]).to_csv(index=False))
-        atomic_write_text(out / "optimum.json", _json(result.summary()))
+        atomic_write_text(out / "optimum.json", to_json(result.summary()))
     return result
 
 
