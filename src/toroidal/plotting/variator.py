@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numpy as np
-
 from toroidal.plotting.handles import PlotHandles, new_axes
 
 __all__ = ["VARIATOR_COLOURS", "plot_efficiency_curves", "plot_optimal_efficiency", "plot_traction_curves"]
@@ -52,10 +50,8 @@ def plot_traction_curves(
     fig, ax = new_axes(ax)
     lines = []
     for c, label, colour in zip(curves, _labels(curves, labels), _colours(curves, colours), strict=True):
-        # the curve starts at the origin (zero torque, zero creep)
-        cr = np.concatenate([[0.0], c.creep_total])
-        t = np.concatenate([[0.0], c.output_torque_coefficient])
-        (line,) = ax.plot(cr, t, label=label, color=colour, marker=".", markersize=3)
+        # computed points only: with bearing losses the curve does not pass through the origin
+        (line,) = ax.plot(c.creep_total, c.output_torque_coefficient, label=label, color=colour, marker=".", markersize=3)
         lines.append(line)
     ax.set_xlabel("total creep $C_r$ [-]")
     ax.set_ylabel("output torque coefficient $t_{out}$ [-]")
