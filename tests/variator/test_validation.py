@@ -120,3 +120,14 @@ def test_a_failed_solve_is_visible(monkeypatch):
     assert op.converged.tolist() == [False, True]
     assert op.gross_slip.tolist() == [False, False]
     assert math.isnan(op.efficiency[0]) and math.isnan(op.creep_out[0]) and np.isfinite(op.efficiency[1])
+
+
+def test_results_convert_to_dataframes():
+    op = solve_operating_point(DFTV, np.array([0.6, 1.4])[:, None], [0.03, 0.06, 0.09])
+    df = op.to_dataframe()
+    assert len(df) == 6 and {"efficiency", "input_max_pressure", "roller_traction_coefficient"} <= set(df.columns)
+    np.testing.assert_array_equal(df["efficiency"].to_numpy(), op.efficiency.ravel())
+    curve = traction_curve(DFTV, 1.0, points=5).to_dataframe()
+    assert len(curve) == 5 and curve["geometric_ratio"].eq(1.0).all()
+    fig6 = optimal_efficiency(SHTV, [0.5, 1.0, 2.0]).to_dataframe()
+    assert list(fig6["geometric_ratio"]) == [0.5, 1.0, 2.0] and fig6["efficiency"].between(0.9, 1).all()

@@ -54,6 +54,19 @@ def _plain(obj):
     return out
 
 
+def _frame(obj):
+    """The array fields of a curve result as DataFrame columns (scalars repeated)."""
+    import pandas as pd
+
+    data = {f.name: getattr(obj, f.name) for f in fields(obj)}
+    arrays = {k: v for k, v in data.items() if isinstance(v, np.ndarray)}
+    table = pd.DataFrame(arrays)
+    for k, v in data.items():
+        if k not in arrays:
+            table[k] = v
+    return table
+
+
 @dataclass(frozen=True)
 class Saturation:
     """Largest transmissible torque of a variator at given ratios.
@@ -76,6 +89,10 @@ class Saturation:
 
     def to_dict(self) -> dict:
         return _plain(self)
+
+    def to_dataframe(self):
+        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
+        return _frame(self)
 
 
 @dataclass(frozen=True)
@@ -105,6 +122,10 @@ class TractionCurve:
 
     def to_dict(self) -> dict:
         return _plain(self)
+
+    def to_dataframe(self):
+        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
+        return _frame(self)
 
     @property
     def max_efficiency(self) -> float:
@@ -169,6 +190,10 @@ class OptimalEfficiencyCurve:
 
     def to_dict(self) -> dict:
         return _plain(self)
+
+    def to_dataframe(self):
+        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
+        return _frame(self)
 
 
 def _kw(normal_load, input_speed, reverse, options):

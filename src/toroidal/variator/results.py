@@ -118,6 +118,33 @@ class OperatingPoint:
         """Plain-Python (JSON-ready) dictionary; arrays become nested lists."""
         return _plain(self)
 
+    def to_dataframe(self):
+        """One row per operating point (arrays flattened in C order), SI columns.
+
+        Contact quantities are prefixed ``input_``, ``output_`` and ``roller_`` (DFTV).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        columns = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, ContactResult):
+                prefix = {"input_contact": "input_", "output_contact": "output_", "roller_contact": "roller_"}[f.name]
+                for g in fields(value):
+                    part = getattr(value, g.name)
+                    if part is not None:
+                        columns[prefix + g.name] = part
+            elif isinstance(value, np.ndarray):
+                columns[f.name] = value
+        shape = np.shape(self.geometric_ratio)
+        table = pd.DataFrame({k: np.broadcast_to(v, shape).ravel() for k, v in columns.items()})
+        table.insert(0, "variator", self.variator)
+        return table
+
 
 def _plain(obj):
     if isinstance(obj, (OperatingPoint, ContactResult)):
