@@ -46,3 +46,17 @@ def test_optimum_near_the_rule_of_thumb(optimum):
 def test_bad_search_arguments(problem, kwargs, field):
     with pytest.raises(InputError, match=field):
         optimise_final_multiplier(problem, **kwargs)
+
+
+def test_steady_state_settings_pass_through():
+    from toroidal.cycles import get_cycle
+    from toroidal.driveline import CITY_CAR, KersUnit, VariatorEfficiency
+    from toroidal.kers import KersProblem, PeriodicConvergenceWarning
+    from toroidal.kers.final_multiplier import optimise_final_multiplier
+
+    problem = KersProblem(CITY_CAR, KersUnit(VariatorEfficiency.synthetic()), get_cycle("udds"))
+    with pytest.warns(PeriodicConvergenceWarning):  # one repetition cannot be periodic from empty
+        one = optimise_final_multiplier(problem, grid_step=4.0, max_periods=1)
+    assert one.result.periods == 1
+    default = optimise_final_multiplier(problem, grid_step=4.0)
+    assert default.result.periods >= 2  # the periodic state needs 2-3 repetitions from the empty flywheel

@@ -65,6 +65,8 @@ def optimise_final_multiplier(
     bounds: tuple[float, float] = RATIO_BOUNDS,
     grid_step: float = GRID_STEP,
     xtol: float = RATIO_XTOL,
+    speed_tolerance: float | None = None,
+    max_periods: int | None = None,
 ) -> FinalMultiplierOptimum:
     """Maximise the KERS boost over :math:`\\tau_{FM}`.
 
@@ -78,6 +80,9 @@ def optimise_final_multiplier(
         Step of the first-pass grid, > 0. [-]
     xtol : float, optional
         Absolute tolerance of the refinement, > 0. [-]
+    speed_tolerance, max_periods : optional
+        Periodic steady-state settings of every simulation (defaults of
+        :meth:`KersProblem.run`). [rad/s], [-]
 
     Returns
     -------
@@ -89,10 +94,14 @@ def optimise_final_multiplier(
         raise InputError("bounds", bounds, "(low, high) with 0 < low < high")
     check_positive("grid_step", grid_step)
     check_positive("xtol", xtol)
+    steady = {k: v for k, v in (("speed_tolerance", speed_tolerance), ("max_periods", max_periods)) if v is not None}
+
+    def boost(x):
+        return problem.kers_boost(x, **steady)
 
     grid = np.arange(low, high + 0.5 * grid_step, grid_step)
     grid = np.unique(np.clip(np.append(grid, high), low, high))
-    boosts = np.array([problem.kers_boost(x) for x in grid])
+    boosts = np.array([boost(x) for x in grid])
     n_eval = grid.size
     best = int(np.argmax(boosts))
     best_ratio, best_boost = float(grid[best]), float(boosts[best])
@@ -101,7 +110,7 @@ def optimise_final_multiplier(
     hi = float(grid[min(best + 1, grid.size - 1)])
     if hi > lo:
         refined = minimize_scalar(
-            lambda x: -problem.kers_boost(x),
+            lambda x: -boost(x),
             bounds=(lo, hi),
             method="bounded",
             options={"xatol": xtol},
@@ -109,7 +118,7 @@ def optimise_final_multiplier(
         n_eval += int(refined.nfev)
         if -refined.fun > best_boost:
             best_ratio, best_boost = float(refined.x), float(-refined.fun)
-    result = problem.run(best_ratio)
+    result = problem.run(best_ratio, **steady)
     return FinalMultiplierOptimum(
         ratio=best_ratio,
         kers_boost=result.kers_boost,
