@@ -5,7 +5,7 @@ import pytest
 from toroidal.cycles import get_cycle
 from toroidal.driveline import CITY_CAR, KersUnit, VariatorEfficiency
 from toroidal.errors import InputError
-from toroidal.kers import KersProblem
+from toroidal.kers import KersProblem, PeriodicConvergenceWarning
 from toroidal.kers.final_multiplier import optimise_final_multiplier
 
 
@@ -49,11 +49,6 @@ def test_bad_search_arguments(problem, kwargs, field):
 
 
 def test_steady_state_settings_pass_through():
-    from toroidal.cycles import get_cycle
-    from toroidal.driveline import CITY_CAR, KersUnit, VariatorEfficiency
-    from toroidal.kers import KersProblem, PeriodicConvergenceWarning
-    from toroidal.kers.final_multiplier import optimise_final_multiplier
-
     problem = KersProblem(CITY_CAR, KersUnit(VariatorEfficiency.synthetic()), get_cycle("udds"))
     with pytest.warns(PeriodicConvergenceWarning):  # one repetition cannot be periodic from empty
         one = optimise_final_multiplier(problem, grid_step=4.0, max_periods=1)
