@@ -32,7 +32,7 @@ from toroidal.variator.curves import (
     OptimalEfficiencyCurve,
     TractionCurve,
     optimal_efficiency,
-    traction_curve,
+    traction_curves,
 )
 from toroidal.variator.performance import OperatingPoint, solve_operating_point
 from toroidal.variator.presets import get_variator
@@ -223,7 +223,10 @@ def compute_reproduction(
     start_wall = time.time()
     start = time.perf_counter()
     keys = _curve_keys(settings)
-    total = len(keys) + len(settings.variators) + len(settings.cycles) * len(settings.variators) + 1
+    by_variator: dict[str, list[float]] = {}
+    for name, ratio in keys:
+        by_variator.setdefault(name, []).append(ratio)
+    total = len(by_variator) + len(settings.variators) + len(settings.cycles) * len(settings.variators) + 1
     done = 0
     timings: dict[str, float] = {}
 
@@ -237,9 +240,10 @@ def compute_reproduction(
 
     t = time.perf_counter()
     curves: dict[tuple[str, float], TractionCurve] = {}
-    for name, ratio in keys:
-        step(f"traction curve {name} s={ratio:g}")
-        curves[name, ratio] = traction_curve(get_variator(name), ratio, points=settings.curve_points, **kw)
+    for name, ratios in by_variator.items():  # all ratios of a variator in one batched solve
+        step(f"traction curves {name} s={', '.join(f'{r:g}' for r in ratios)}")
+        batch = traction_curves(get_variator(name), ratios, points=settings.curve_points, **kw)
+        curves.update({(name, c.geometric_ratio): c for c in batch})
     spin = solve_operating_point(get_variator("dftv"), 1.0, np.array(SPIN_CHECK_TORQUES), **kw)
     timings["traction_curves"] = time.perf_counter() - t
 

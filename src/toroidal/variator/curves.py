@@ -35,6 +35,7 @@ __all__ = [
     "optimal_efficiency",
     "saturation",
     "traction_curve",
+    "traction_curves",
 ]
 
 #: Lower end of the optimal-efficiency search over t_in (MODEL.md §1.11). [-]
@@ -255,55 +256,66 @@ def saturation(
     return Saturation(ratio, t_in, t_out, limited)
 
 
-def traction_curve(
+def traction_curves(
     variator: Variator,
-    geometric_ratio: float,
+    geometric_ratios,
     *,
     points: int = 40,
     normal_load: float = DEFAULT_NORMAL_LOAD,
     input_speed: float = DEFAULT_INPUT_SPEED,
     reverse: bool = False,
     options: ModelOptions | None = None,
-) -> TractionCurve:
-    """Sweep of the input torque up to saturation at one geometric ratio.
+) -> tuple[TractionCurve, ...]:
+    """Sweeps of the input torque up to saturation at several geometric ratios, solved together.
 
-    The input torque coefficients are ``t_sat * (1 - (1 - x)**1.5)`` for ``x`` uniform in
-    (0, 1], capped at ``SATURATION_FRACTION * t_sat``: denser near the knee, where the
-    creep grows fastest.
+    At each ratio the input torque coefficients are ``t_sat * (1 - (1 - x)**1.5)`` for ``x``
+    uniform in (0, 1], capped at ``SATURATION_FRACTION * t_sat``: denser near the knee, where
+    the creep grows fastest. The saturation of all ratios and then all the operating points
+    (ratios x points) are computed in one batched call each.
 
     Parameters
     ----------
     variator : Variator
-    geometric_ratio : float
+    geometric_ratios : array_like
         [-]
     points : int
-        Number of points, >= 2.
+        Number of points per curve, >= 2.
     normal_load, input_speed, reverse, options
         As :func:`~toroidal.variator.performance.solve_operating_point`.
 
     Returns
     -------
-    TractionCurve
+    tuple of TractionCurve
+        One per ratio, in the order given.
     """
-    if not isinstance(points, (int, np.integer)) or points < 2:
+    if not isinstance(points, (int, np.integer)) or isinstance(points, bool) or points < 2:
         raise InputError("points", points, "a whole number >= 2")
     kw = _kw(normal_load, input_speed, reverse, options)
-    sat = saturation(variator, geometric_ratio, **kw)
-    t_sat = float(sat.input_torque_coefficient[0])
+    sat = saturation(variator, geometric_ratios, **kw)
     x = np.arange(1, points + 1) / points
-    t_in = t_sat * np.minimum(1.0 - (1.0 - x) ** 1.5, SATURATION_FRACTION)
-    op = solve_operating_point(variator, float(sat.geometric_ratio[0]), t_in, **kw)
-    return TractionCurve(
-        variator=variator.name,
-        geometric_ratio=float(sat.geometric_ratio[0]),
-        input_torque_coefficient=t_in,
-        output_torque_coefficient=np.asarray(op.output_torque_coefficient),
-        creep_total=np.asarray(op.creep_total),
-        efficiency=np.asarray(op.efficiency),
-        saturation_input_torque_coefficient=t_sat,
-        saturation_output_torque_coefficient=float(sat.output_torque_coefficient[0]),
-        reverse=bool(reverse),
+    t_in = sat.input_torque_coefficient[:, None] * np.minimum(1.0 - (1.0 - x) ** 1.5, SATURATION_FRACTION)
+    op = solve_operating_point(variator, sat.geometric_ratio[:, None], t_in, **kw)
+    return tuple(
+        TractionCurve(
+            variator=variator.name,
+            geometric_ratio=float(sat.geometric_ratio[i]),
+            input_torque_coefficient=t_in[i],
+            output_torque_coefficient=np.asarray(op.output_torque_coefficient[i]),
+            creep_total=np.asarray(op.creep_total[i]),
+            efficiency=np.asarray(op.efficiency[i]),
+            saturation_input_torque_coefficient=float(sat.input_torque_coefficient[i]),
+            saturation_output_torque_coefficient=float(sat.output_torque_coefficient[i]),
+            reverse=bool(reverse),
+        )
+        for i in range(sat.geometric_ratio.size)
     )
+
+
+def traction_curve(variator: Variator, geometric_ratio: float, *, points: int = 40, **kwargs) -> TractionCurve:
+    """The sweep of :func:`traction_curves` at one geometric ratio (same keyword arguments)."""
+    if np.ndim(geometric_ratio) != 0:
+        raise InputError("geometric_ratio", geometric_ratio, "one number (use traction_curves for several)")
+    return traction_curves(variator, [geometric_ratio], points=points, **kwargs)[0]
 
 
 def optimal_efficiency(
