@@ -41,7 +41,7 @@ from toroidal.contact.quadrature import (
     line_quadrature,
 )
 from toroidal.contact.traction import ellipse_integrals, line_traction
-from toroidal.errors import check_choice, check_finite, check_positive
+from toroidal.errors import check_choice, check_finite, check_non_negative, check_positive
 from toroidal.solvers.roots import find_roots, find_roots_near
 from toroidal.variator.components import Variator
 from toroidal.variator.geometry import (
@@ -413,11 +413,7 @@ def solve_operating_point(
     0.985
     """
     options = options or ModelOptions()
-    t_in = check_finite("input_torque_coefficient", input_torque_coefficient)
-    if np.any(t_in < 0):
-        from toroidal.errors import InputError
-
-        raise InputError("input_torque_coefficient", float(t_in[t_in < 0].flat[0]), "a finite number >= 0")
+    t_in = check_non_negative("input_torque_coefficient", input_torque_coefficient)
     ratio, t_in = np.broadcast_arrays(check_finite("geometric_ratio", geometric_ratio), t_in)
     problem = _Problem(variator, ratio, normal_load, input_speed, reverse, options)
     target = np.ravel(t_in).astype(float)
