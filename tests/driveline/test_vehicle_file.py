@@ -52,17 +52,18 @@ def test_minimal_file_uses_defaults_and_converts_rpm(tmp_path):
 @pytest.mark.parametrize(
     "text,match",
     [
-        (VEHICLE.replace("mass_kg", "mass"), r"\[vehicle\] mass = .*one of the keys"),
-        (VEHICLE.replace("wheel_radius_m = 0.3\n", ""), r"\[vehicle\] wheel_radius_m = 'missing'"),
-        (VEHICLE + "[engine]\npower_kw = 50\n", r"\[engine\]"),
-        (VEHICLE.replace("1000.0", '"heavy"'), r"\[vehicle\] mass_kg = 'heavy'.*a number"),
-        (VEHICLE.replace("1000.0", "-1000.0"), r"car.toml: \[vehicle\] mass_kg = -1000.0"),
+        # one format for every file (toroidal.io.schema): "file: table.key = value is invalid: ..."
+        (VEHICLE.replace("mass_kg", "mass"), r"vehicle\.mass = .*one of the keys"),
+        (VEHICLE.replace("wheel_radius_m = 0.3\n", ""), r"vehicle\.wheel_radius_m = 'missing'.*required.* \[m\]$"),
+        (VEHICLE + "[engine]\npower_kw = 50\n", r"engine = .*one of the tables"),
+        (VEHICLE.replace("1000.0", '"heavy"'), r"vehicle\.mass_kg = 'heavy'.*a finite number \[kg\]"),
+        (VEHICLE.replace("1000.0", "-1000.0"), r"car.toml: vehicle\.mass_kg = -1000.0"),
         (VEHICLE.replace("0.95", "1.5"), r"final_drive_efficiency = 1.5"),
-        (VEHICLE + "[final_multiplier]\nefficiency = 0\n", r"\[final_multiplier\] efficiency = 0 "),
-        (VEHICLE + "[flywheel]\ninertia_kg_m2 = -0.05\n", r"\[flywheel\] inertia_kg_m2 = -0.05"),
+        (VEHICLE + "[final_multiplier]\nefficiency = 0\n", r"final_multiplier\.efficiency = 0 "),
+        (VEHICLE + "[flywheel]\ninertia_kg_m2 = -0.05\n", r"flywheel\.inertia_kg_m2 = -0.05"),
         (VEHICLE + "[flywheel]\nmin_speed_rpm = 30000\n", r"min_speed_rpm = 30000.*< max_speed"),
-        (VEHICLE + "[flywheel]\nspeed_rpm = 3\n", r"\[flywheel\] speed_rpm"),
-        ("[flywheel]\ninertia_kg_m2 = 0.05\n", r"\[vehicle\] = 'missing'"),
+        (VEHICLE + "[flywheel]\nspeed_rpm = 3\n", r"flywheel\.speed_rpm"),
+        ("[flywheel]\ninertia_kg_m2 = 0.05\n", r"vehicle = 'missing'"),
     ],
 )
 def test_bad_files_raise_input_error_naming_the_key(tmp_path, text, match):

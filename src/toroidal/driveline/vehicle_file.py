@@ -54,7 +54,6 @@ naming the key; values are converted to SI here and nowhere else.
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -67,74 +66,96 @@ from toroidal.driveline.gears import FinalMultiplier
 from toroidal.driveline.kers_unit import KersUnit
 from toroidal.driveline.vehicle import CITY_CAR, Vehicle
 from toroidal.errors import InputError
+from toroidal.io.schema import Key, LibraryDefault, Table, build, validate
 
-__all__ = ["FILE_KEYS", "DrivelineSetup", "city_car_table", "default_setup", "driveline_from_dict", "load_driveline_toml"]
+__all__ = [
+    "FILE_KEYS",
+    "VEHICLE_FILE",
+    "DrivelineSetup",
+    "city_car_table",
+    "default_setup",
+    "driveline_from_dict",
+    "load_driveline_toml",
+]
 
-# key in the file -> (field of the component, factor to SI); None factor = string
-_VEHICLE_REQUIRED = {
-    "mass_kg": ("mass", 1.0),
-    "drag_area_m2": ("drag_area", 1.0),
-    "rolling_coefficient": ("rolling_coefficient", 1.0),
-    "wheel_radius_m": ("wheel_radius", 1.0),
-    "final_drive_ratio": ("final_drive_ratio", 1.0),
-    "final_drive_efficiency": ("final_drive_efficiency", 1.0),
-}
-_VEHICLE_OPTIONAL = {
-    "name": ("name", None),
-    "source": ("source", None),
-    "air_density_kg_m3": ("air_density", 1.0),
-    "gravity_m_s2": ("gravity", 1.0),
-}
-_FLYWHEEL = {
-    "inertia_kg_m2": ("inertia", 1.0),
-    "min_speed_rpm": ("min_speed", RAD_S_PER_RPM),
-    "max_speed_rpm": ("max_speed", RAD_S_PER_RPM),
-    "spin_loss_at_max_speed_w": ("spin_loss_at_max_speed", 1.0),
-    "source": ("source", None),
-}
-_FINAL_MULTIPLIER = {
-    "efficiency": ("efficiency", 1.0),
-    "ratio": ("ratio", 1.0),
-    "source": ("source", None),
-}
-_CLUTCH = {"torque_capacity_n_m": ("torque_capacity", 1.0), "source": ("source", None)}
-_CLAMPING_LAW = {"law": ("law", None)}
-_CLAMPING = {
-    "preload_n": ("preload", 1.0),
-    "saturation_fraction": ("saturation_fraction", 1.0),
-    "gain_n_per_n_m": ("gain", 1.0),
-    "min_normal_load_n": ("min_normal_load", 1.0),
-    "max_pressure_pa": ("max_pressure", 1.0),
-}
+
+def _source(cls) -> Key:
+    return Key("source", "string", default=LibraryDefault(cls, "source"))
+
+
+def _law_names() -> tuple[str, ...]:
+    from toroidal.variator.clamping import LAWS
+
+    return tuple(LAWS)
+
+
+VEHICLE_TABLE = Table("vehicle", (
+    Key("name", "string"),
+    _source(Vehicle),
+    Key("mass_kg", attr="mass", unit="kg", required=True),
+    Key("drag_area_m2", attr="drag_area", unit="m2", required=True),
+    Key("rolling_coefficient", required=True),
+    Key("wheel_radius_m", attr="wheel_radius", unit="m", required=True),
+    Key("final_drive_ratio", required=True),
+    Key("final_drive_efficiency", required=True),
+    Key("air_density_kg_m3", attr="air_density", unit="kg/m3", default=LibraryDefault(Vehicle, "air_density")),
+    Key("gravity_m_s2", attr="gravity", unit="m/s2", default=LibraryDefault(Vehicle, "gravity")),
+), required=True)
+FLYWHEEL_TABLE = Table("flywheel", (
+    Key("inertia_kg_m2", attr="inertia", unit="kg m2", default=LibraryDefault(Flywheel, "inertia")),
+    Key("min_speed_rpm", attr="min_speed", unit="rpm", factor=RAD_S_PER_RPM, default=LibraryDefault(Flywheel, "min_speed")),
+    Key("max_speed_rpm", attr="max_speed", unit="rpm", factor=RAD_S_PER_RPM, default=LibraryDefault(Flywheel, "max_speed")),
+    Key("spin_loss_at_max_speed_w", attr="spin_loss_at_max_speed", unit="W",
+        default=LibraryDefault(Flywheel, "spin_loss_at_max_speed")),
+    _source(Flywheel),
+))
+FINAL_MULTIPLIER_TABLE = Table("final_multiplier", (
+    Key("efficiency", default=LibraryDefault(FinalMultiplier, "efficiency")),
+    Key("ratio"),  # no default: omitted -> optimised
+    _source(FinalMultiplier),
+))
+CLUTCH_TABLE = Table("clutch", (
+    Key("torque_capacity_n_m", attr="torque_capacity", unit="N m", default=LibraryDefault(Clutch, "torque_capacity")),
+    _source(Clutch),
+))
+CLAMPING_TABLE = Table("clamping", (
+    Key("law", "string", choices=_law_names, required=True),
+    Key("preload_n", attr="preload", unit="N"),
+    Key("saturation_fraction"),
+    Key("gain_n_per_n_m", attr="gain", unit="N/(N m)"),
+    Key("min_normal_load_n", attr="min_normal_load", unit="N"),
+    Key("max_pressure_pa", attr="max_pressure", unit="Pa"),
+))
 #: Clamping-table keys each law accepts.
 _LAW_KEYS = {
     "optimal": ("min_normal_load_n", "max_pressure_pa"),
     "proportional": ("preload_n", "saturation_fraction", "max_pressure_pa"),
     "cam": ("preload_n", "gain_n_per_n_m", "saturation_fraction", "max_pressure_pa"),
 }
-_FLYWHEEL_LOSS_MODEL = {"model": ("model", None)}
-_FLYWHEEL_LOSS = {
-    "rotor_radius_m": ("rotor_radius", 1.0),
-    "rotor_mass_kg": ("rotor_mass", 1.0),
-    "housing_pressure_pa": ("housing_pressure", 1.0),
-    "housing_temperature_k": ("housing_temperature", 1.0),
-    "bearing_friction_coefficient": ("bearing_friction_coefficient", 1.0),
-    "bearing_bore_m": ("bearing_bore", 1.0),
-    "bearing_pitch_diameter_m": ("bearing_pitch_diameter", 1.0),
-    "bearing_f0": ("bearing_f0", 1.0),
-    "oil_viscosity_mm2_s": ("oil_viscosity_mm2_s", 1.0),
-    "source": ("source", None),
-}
-_TABLES = ("vehicle", "flywheel", "final_multiplier", "clutch", "clamping", "flywheel_loss")
+
+
+def _loss(key: str, attr: str, unit: str = "") -> Key:
+    return Key(key, attr=attr, unit=unit, default=LibraryDefault(FlywheelLoss, attr))
+
+
+FLYWHEEL_LOSS_TABLE = Table("flywheel_loss", (
+    Key("model", "string", choices=("drag", "none")),
+    _loss("rotor_radius_m", "rotor_radius", "m"),
+    _loss("rotor_mass_kg", "rotor_mass", "kg"),
+    _loss("housing_pressure_pa", "housing_pressure", "Pa"),
+    _loss("housing_temperature_k", "housing_temperature", "K"),
+    _loss("bearing_friction_coefficient", "bearing_friction_coefficient"),
+    _loss("bearing_bore_m", "bearing_bore", "m"),
+    _loss("bearing_pitch_diameter_m", "bearing_pitch_diameter", "m"),
+    _loss("bearing_f0", "bearing_f0"),
+    _loss("oil_viscosity_mm2_s", "oil_viscosity_mm2_s", "mm2/s"),
+    _source(FlywheelLoss),
+))
+#: The whole vehicle file.
+VEHICLE_FILE = Table("", (VEHICLE_TABLE, FLYWHEEL_TABLE, FINAL_MULTIPLIER_TABLE, CLUTCH_TABLE, CLAMPING_TABLE,
+                          FLYWHEEL_LOSS_TABLE))
 #: The keys each table accepts (for tools that build or check such documents, e.g. studies).
-FILE_KEYS = {
-    "vehicle": (*_VEHICLE_REQUIRED, *_VEHICLE_OPTIONAL),
-    "flywheel": tuple(_FLYWHEEL),
-    "final_multiplier": tuple(_FINAL_MULTIPLIER),
-    "clutch": tuple(_CLUTCH),
-    "clamping": (*_CLAMPING_LAW, *_CLAMPING),
-    "flywheel_loss": (*_FLYWHEEL_LOSS_MODEL, *_FLYWHEEL_LOSS),
-}
+FILE_KEYS = {t.name: t.names for t in VEHICLE_FILE.keys}
 
 
 @dataclass(frozen=True)
@@ -190,54 +211,10 @@ def default_setup() -> DrivelineSetup:
     return DrivelineSetup()
 
 
-def _convert(table: str, key: str, value, factor):
-    where = f"[{table}] {key}"
-    if factor is None:
-        if not isinstance(value, str):
-            raise InputError(where, value, "a string")
-        return value
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(where, value, "a number")
-    if not math.isfinite(value):
-        raise InputError(where, value, "a finite number")
-    return float(value) * factor
-
-
-def _built(cls, table: str, keys: dict, data, **kw):
-    """``cls(**kw)``; a component's error names the file key with its unit (``[vehicle] mass_kg``)."""
-    from toroidal.io.config import file_key_error
-
-    try:
-        return cls(**kw)
-    except InputError as exc:
-        renamed = file_key_error(exc, keys, "", data if isinstance(data, dict) else None)
-        if renamed is exc:
-            raise
-        raise InputError(f"[{table}] {renamed.field}", renamed.value, renamed.allowed) from None
-
-
-def _fields(table: str, data: dict, required: dict, optional: dict) -> dict:
-    if not isinstance(data, dict):
-        raise InputError(f"[{table}]", data, "a TOML table")
-    allowed = {**required, **optional}
-    for key, value in data.items():
-        if key not in allowed:
-            raise InputError(f"[{table}] {key}", value, "one of the keys " + ", ".join(allowed))
-    for key in required:
-        if key not in data:
-            raise InputError(f"[{table}] {key}", "missing", "a required key")
-    return {
-        allowed[key][0]: _convert(table, key, value, allowed[key][1]) for key, value in data.items()
-    }
-
-
 def city_car_table() -> dict:
     """The article's city car (:data:`~toroidal.driveline.vehicle.CITY_CAR`) as a ``[vehicle]`` table."""
-    table = {}
-    for key, (name, factor) in {**_VEHICLE_REQUIRED, **_VEHICLE_OPTIONAL}.items():
-        value = getattr(CITY_CAR, name)
-        table[key] = value if factor is None else value / factor
-    return table
+    return {k.name: getattr(CITY_CAR, k.target) / k.factor if k.kind == "number" else getattr(CITY_CAR, k.target)
+            for k in VEHICLE_TABLE.keys}
 
 
 def driveline_from_dict(data: dict, *, name: str = "vehicle", source: str = "") -> DrivelineSetup:
@@ -245,40 +222,27 @@ def driveline_from_dict(data: dict, *, name: str = "vehicle", source: str = "") 
 
     ``name`` and ``source`` are used where ``[vehicle]`` gives none.
     """
-    for table in data:
-        if table not in _TABLES:
-            raise InputError(
-                f"[{table}]", "table", "one of the tables " + ", ".join(f"[{t}]" for t in _TABLES)
-            )
+    for table, value in data.items():  # the tables are checked below; here only their names
+        if VEHICLE_FILE.get(table) is None:
+            raise InputError(table, value, "one of the tables " + ", ".join(VEHICLE_FILE.names))
     if "vehicle" not in data:
-        raise InputError("[vehicle]", "missing", "a required table")
-    vehicle_fields = _fields("vehicle", data["vehicle"], _VEHICLE_REQUIRED, _VEHICLE_OPTIONAL)
-    vehicle_fields.setdefault("name", name)
-    vehicle_fields.setdefault("source", source)
-    flywheel = _built(Flywheel, "flywheel", _FLYWHEEL, data.get("flywheel"),
-                      **_fields("flywheel", data.get("flywheel", {}), {}, _FLYWHEEL))
-    multiplier_fields = _fields(
-        "final_multiplier", data.get("final_multiplier", {}), {}, _FINAL_MULTIPLIER
-    )
+        raise InputError("vehicle", "missing", "a required table")
+    flywheel = build(Flywheel, FLYWHEEL_TABLE, data.get("flywheel"))
+    multiplier = validate(FINAL_MULTIPLIER_TABLE, data.get("final_multiplier", {}))
     law = _clamping_law(data["clamping"]) if "clamping" in data else None
     loss_model = None
     if "flywheel_loss" in data:
-        loss_fields = _fields("flywheel_loss", data["flywheel_loss"], {}, {**_FLYWHEEL_LOSS_MODEL, **_FLYWHEEL_LOSS})
-        loss_model = loss_fields.pop("model", None)
-        if loss_model not in (None, "drag", "none"):
-            raise InputError("[flywheel_loss] model", loss_model, '"drag" or "none"')
+        loss_model = validate(FLYWHEEL_LOSS_TABLE, data["flywheel_loss"]).get("model")
         if loss_model != "none":
-            flywheel = dataclasses.replace(flywheel, loss=FlywheelLoss(**loss_fields))
+            loss_table = {k: v for k, v in data["flywheel_loss"].items() if k != "model"}
+            flywheel = dataclasses.replace(flywheel, loss=build(FlywheelLoss, Table("flywheel_loss", FLYWHEEL_LOSS_TABLE.keys[1:]), loss_table))
             loss_model = "drag"
-    vehicle_keys = {**_VEHICLE_REQUIRED, **_VEHICLE_OPTIONAL}
     return DrivelineSetup(
-        vehicle=_built(Vehicle, "vehicle", vehicle_keys, data["vehicle"], **vehicle_fields),
+        vehicle=build(Vehicle, VEHICLE_TABLE, data["vehicle"], name=name, source=source),
         flywheel=flywheel,
-        final_multiplier=_built(FinalMultiplier, "final_multiplier", _FINAL_MULTIPLIER, data.get("final_multiplier"),
-                                **multiplier_fields),
-        clutch=_built(Clutch, "clutch", _CLUTCH, data.get("clutch"),
-                      **_fields("clutch", data.get("clutch", {}), {}, _CLUTCH)),
-        final_multiplier_ratio_fixed="ratio" in multiplier_fields,
+        final_multiplier=build(FinalMultiplier, FINAL_MULTIPLIER_TABLE, data.get("final_multiplier")),
+        clutch=build(Clutch, CLUTCH_TABLE, data.get("clutch")),
+        final_multiplier_ratio_fixed="ratio" in multiplier,
         clamping_law=law,
         flywheel_loss_model=loss_model,
     )
@@ -288,15 +252,11 @@ def _clamping_law(table: dict):
     """The law of a ``[clamping]`` table (keys of :data:`_LAW_KEYS` per law, SI after conversion)."""
     from toroidal.variator.clamping import LAWS
 
-    fields = _fields("clamping", table, _CLAMPING_LAW, _CLAMPING)
-    name = fields.pop("law")
-    if name not in LAWS:
-        raise InputError("[clamping] law", name, "one of " + ", ".join(LAWS))
-    allowed = {_CLAMPING[k][0] for k in _LAW_KEYS[name]}
-    for key, (field_name, _) in _CLAMPING.items():
-        if field_name in fields and field_name not in allowed:
-            raise InputError(f"[clamping] {key}", table[key], f"a key of the {name} law: " + ", ".join(_LAW_KEYS[name]))
-    return LAWS[name](**fields)
+    name = validate(CLAMPING_TABLE, table)["law"]
+    for key, value in table.items():
+        if key != "law" and key not in _LAW_KEYS[name]:
+            raise InputError(f"clamping.{key}", value, f"a key of the {name} law: " + ", ".join(_LAW_KEYS[name]))
+    return build(LAWS[name], CLAMPING_TABLE, {k: v for k, v in table.items() if k != "law"}, required=())
 
 
 def load_driveline_toml(path: str | os.PathLike) -> DrivelineSetup:
@@ -310,7 +270,7 @@ def load_driveline_toml(path: str | os.PathLike) -> DrivelineSetup:
         names the file and the key with its unit. Also a file that is not UTF-8 text.
     OSError, tomllib.TOMLDecodeError
     """
-    from toroidal.io.config import file_errors, read_toml
+    from toroidal.io.schema import file_errors, read_toml
 
     path = Path(path)
     data = read_toml(path)

@@ -34,7 +34,6 @@ import functools
 import io
 import math
 import os
-import tomllib
 from importlib import resources
 from pathlib import Path
 
@@ -48,62 +47,74 @@ from toroidal.fuel.engine import (
     PowerFractionEngine,
     WillansEngine,
 )
-from toroidal.fuel.fuels import get_fuel
+from toroidal.fuel.fuels import FUELS, get_fuel
+from toroidal.io.schema import (
+    MISSING,
+    Key,
+    LibraryDefault,
+    Table,
+    check_value,
+    file_errors,
+    read_toml,
+    renamed_error,
+    validate,
+)
 
-__all__ = ["DEFAULT_ENGINE_FILE", "default_engine", "engine_from_dict", "load_engine", "parse_engine_csv"]
+__all__ = ["DEFAULT_ENGINE_FILE", "ENGINE_TABLES", "default_engine", "engine_from_dict", "load_engine",
+           "parse_engine_csv"]
 
 #: The shipped default engine (provenance in ``toroidal/data/engines/PROVENANCE.md``).
 DEFAULT_ENGINE_FILE = "si_1l2_synthetic.csv"
 
+_RPM = RAD_S_PER_RPM
 _FORMS = ("power_fraction", "bsfc_map", "willans")
-_COMMON = ("form", "name", "source", "fuel")
-_KEYS = {
-    "power_fraction": _COMMON + ("rated_power_kw", "power_fraction", "efficiency", "idle_fuel_power_kw"),
-    "bsfc_map": _COMMON + ("idle_speed_rpm", "idle_fuel_rate_g_per_s", "displacement_l", "full_load", "map"),
-    "willans": _COMMON + ("displacement_l", "willans_efficiency", "friction_mep_bar", "pumping_mep_bar",
-                          "idle_speed_rpm", "full_load"),
+_COMMON = (
+    Key("form", "string", choices=_FORMS, required=True),
+    Key("name", "string"),
+    Key("source", "string"),
+    Key("fuel", "string", choices=tuple(FUELS), default=LibraryDefault(BsfcMapEngine, "fuel")),
+)
+_FULL_LOAD = Table("full_load", (
+    Key("speed_rpm", "numbers", unit="rpm", factor=_RPM, required=True),
+    Key("torque_n_m", "numbers", unit="N m", required=True),
+), required=True)
+_MAP = Table("map", (
+    Key("speed_rpm", "numbers", unit="rpm", required=True),  # kept in rpm: the BSFC conversion needs it
+    Key("torque_n_m", "numbers", unit="N m", required=True),
+    Key("fuel_rate_g_per_s", "rows", unit="g/s"),
+    Key("bsfc_g_per_kwh", "rows", unit="g/kWh"),
+), required=True)
+_IDLE_SPEED = Key("idle_speed_rpm", attr="idle_speed", unit="rpm", factor=_RPM, required=True)
+#: The ``[engine]`` table of each form.
+ENGINE_TABLES = {
+    "power_fraction": Table("engine", (
+        *_COMMON,
+        Key("rated_power_kw", attr="rated_power", unit="kW", factor=1e3, required=True),
+        Key("power_fraction", "numbers", default=LibraryDefault(PowerFractionEngine, "power_fraction")),
+        Key("efficiency", "numbers", attr="efficiency_curve",
+            default=LibraryDefault(PowerFractionEngine, "efficiency_curve")),
+        Key("idle_fuel_power_kw", attr="idle_fuel_power", unit="kW", factor=1e3,
+            default=LibraryDefault(PowerFractionEngine, "idle_fuel_power")),
+    )),
+    "bsfc_map": Table("engine", (
+        *_COMMON,
+        _IDLE_SPEED,
+        Key("idle_fuel_rate_g_per_s", attr="idle_fuel_rate", unit="g/s", factor=1e-3, required=True),
+        Key("displacement_l", attr="displacement", unit="L", factor=1e-3, default=LibraryDefault(BsfcMapEngine, "displacement")),
+        _FULL_LOAD,
+        _MAP,
+    )),
+    "willans": Table("engine", (
+        *_COMMON,
+        Key("displacement_l", attr="displacement", unit="L", factor=1e-3, required=True),
+        Key("willans_efficiency", required=True),
+        Key("friction_mep_bar", "numbers", attr="friction_mep", unit="bar", factor=1e5,
+            default=LibraryDefault(WillansEngine, "friction_mep")),
+        Key("pumping_mep_bar", attr="pumping_mep", unit="bar", factor=1e5, default=LibraryDefault(WillansEngine, "pumping_mep")),
+        _IDLE_SPEED,
+        _FULL_LOAD,
+    )),
 }
-_REQUIRED = {
-    "power_fraction": ("rated_power_kw",),
-    "bsfc_map": ("idle_speed_rpm", "idle_fuel_rate_g_per_s", "full_load", "map"),
-    "willans": ("displacement_l", "willans_efficiency", "idle_speed_rpm", "full_load"),
-}
-
-
-def _number(where: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(where, value, "a number")
-    if not math.isfinite(value):
-        raise InputError(where, value, "a finite number")
-    return float(value)
-
-
-def _numbers(where: str, value) -> np.ndarray:
-    if not isinstance(value, (list, tuple)) or not value:
-        raise InputError(where, value, "a list of numbers")
-    return np.array([_number(f"{where}[{i}]", v) for i, v in enumerate(value)])
-
-
-def _table(where: str, value) -> np.ndarray:
-    if not isinstance(value, (list, tuple)) or not value:
-        raise InputError(where, value, "a list of rows (one per speed), each a list of numbers")
-    rows = [_numbers(f"{where}[{i}]", row) for i, row in enumerate(value)]
-    if len({r.size for r in rows}) != 1:
-        raise InputError(where, [r.size for r in rows], "rows of equal length (one value per torque)")
-    return np.vstack(rows)
-
-
-def _full_load(where: str, data) -> FullLoadCurve:
-    if not isinstance(data, dict):
-        raise InputError(where, data, "a table with speed_rpm and torque_n_m")
-    for key in data:
-        if key not in ("speed_rpm", "torque_n_m"):
-            raise InputError(f"{where}.{key}", data[key], "one of the keys speed_rpm, torque_n_m")
-    for key in ("speed_rpm", "torque_n_m"):
-        if key not in data:
-            raise InputError(f"{where}.{key}", "missing", "a required key")
-    return FullLoadCurve(_numbers(f"{where}.speed_rpm", data["speed_rpm"]) * RAD_S_PER_RPM,
-                         _numbers(f"{where}.torque_n_m", data["torque_n_m"]))
 
 
 def _map_rates(where: str, speed_rpm: np.ndarray, torque: np.ndarray, table: np.ndarray, kind: str) -> np.ndarray:
@@ -120,78 +131,48 @@ def _map_rates(where: str, speed_rpm: np.ndarray, torque: np.ndarray, table: np.
 
 
 def engine_from_dict(data: dict, *, name: str = "engine", source: str = ""):
-    """An engine from a parsed ``[engine]`` table (layout in the module docstring)."""
-    where = "[engine]"
+    """An engine from a parsed ``[engine]`` table (layout in the module docstring).
+
+    The table is checked against :data:`ENGINE_TABLES` of its form; errors name the key
+    as ``engine.<key>`` (``engine.full_load.speed_rpm``).
+    """
+    where = "engine"
     if not isinstance(data, dict):
         raise InputError(where, data, "a TOML table")
-    form = data.get("form")
-    if form not in _FORMS:
-        raise InputError(f"{where} form", form, "one of " + ", ".join(_FORMS))
-    for key, value in data.items():
-        if key not in _KEYS[form]:
-            raise InputError(f"{where} {key}", value, f"one of the keys of form {form!r}: " + ", ".join(_KEYS[form]))
-    for key in _REQUIRED[form]:
-        if key not in data:
-            raise InputError(f"{where} {key}", "missing", f"a required key of form {form!r}")
-    for key in ("name", "source", "fuel"):
-        if key in data and not isinstance(data[key], str):
-            raise InputError(f"{where} {key}", data[key], "a string")
-    common = {
-        "name": data.get("name", name),
-        "source": data.get("source", source),
-        "fuel": get_fuel(data.get("fuel", "gasoline")),
-    }
+    form = check_value(_COMMON[0], data.get("form", MISSING), f"{where}.form")  # the form gives the keys
+    kw = validate(ENGINE_TABLES[form], data, where)
+    del kw["form"]
+    kw.setdefault("name", name)
+    kw.setdefault("source", source)
+    if "fuel" in kw:
+        kw["fuel"] = get_fuel(kw["fuel"])
+    try:
+        return _engine(form, kw, where)
+    except InputError as exc:  # a component's error names the file key with its unit
+        raise renamed_error(exc, ENGINE_TABLES[form], where, data) from None
+
+
+def _engine(form: str, kw: dict, where: str):
     if form == "power_fraction":
-        kw = {}
-        if "power_fraction" in data:
-            kw["power_fraction"] = _numbers(f"{where} power_fraction", data["power_fraction"])
-        if "efficiency" in data:
-            kw["efficiency_curve"] = _numbers(f"{where} efficiency", data["efficiency"])
-        return PowerFractionEngine(
-            rated_power=_number(f"{where} rated_power_kw", data["rated_power_kw"]) * 1e3,
-            idle_fuel_power=_number(f"{where} idle_fuel_power_kw", data.get("idle_fuel_power_kw", 0.0)) * 1e3,
-            **kw, **common,
-        )
-    full_load = _full_load(f"{where} full_load", data["full_load"])
-    idle_speed = _number(f"{where} idle_speed_rpm", data["idle_speed_rpm"]) * RAD_S_PER_RPM
+        return PowerFractionEngine(**kw)
+    full_load = kw.pop("full_load")
+    kw["full_load"] = FullLoadCurve(np.array(full_load["speed_rpm"]), np.array(full_load["torque_n_m"]))
     if form == "willans":
-        return WillansEngine(
-            displacement=_number(f"{where} displacement_l", data["displacement_l"]) * 1e-3,
-            willans_efficiency=_number(f"{where} willans_efficiency", data["willans_efficiency"]),
-            friction_mep=tuple(_numbers(f"{where} friction_mep_bar", data["friction_mep_bar"]) * 1e5)
-            if "friction_mep_bar" in data else WillansEngine.__dataclass_fields__["friction_mep"].default,
-            pumping_mep=_number(f"{where} pumping_mep_bar", data.get("pumping_mep_bar", 0.0)) * 1e5,
-            full_load=full_load, idle_speed=idle_speed, **common,
-        )
-    table = data["map"]
-    mwhere = f"{where} map"
-    if not isinstance(table, dict):
-        raise InputError(mwhere, table, "a table with speed_rpm, torque_n_m and fuel_rate_g_per_s or bsfc_g_per_kwh")
+        if "friction_mep" in kw:
+            kw["friction_mep"] = tuple(kw["friction_mep"])
+        return WillansEngine(**kw)
+    table = kw.pop("map")
+    mwhere = f"{where}.map"
     kinds = [k for k in ("fuel_rate_g_per_s", "bsfc_g_per_kwh") if k in table]
-    for key in table:
-        if key not in ("speed_rpm", "torque_n_m", "fuel_rate_g_per_s", "bsfc_g_per_kwh"):
-            raise InputError(f"{mwhere}.{key}", table[key], "one of the keys speed_rpm, torque_n_m, fuel_rate_g_per_s, bsfc_g_per_kwh")
     if len(kinds) != 1:
         raise InputError(mwhere, sorted(table), "exactly one of fuel_rate_g_per_s or bsfc_g_per_kwh")
-    for key in ("speed_rpm", "torque_n_m"):
-        if key not in table:
-            raise InputError(f"{mwhere}.{key}", "missing", "a required key")
-    speed_rpm = _numbers(f"{mwhere}.speed_rpm", table["speed_rpm"])
-    torque = _numbers(f"{mwhere}.torque_n_m", table["torque_n_m"])
-    values = _table(f"{mwhere}.{kinds[0]}", table[kinds[0]])
+    speed_rpm, torque = np.array(table["speed_rpm"]), np.array(table["torque_n_m"])
+    values = np.array(table[kinds[0]])
     if values.shape != (speed_rpm.size, torque.size):
         raise InputError(f"{mwhere}.{kinds[0]}", f"table of shape {values.shape}",
                          f"one row per speed and one column per torque: ({speed_rpm.size}, {torque.size})")
-    return BsfcMapEngine(
-        speed=speed_rpm * RAD_S_PER_RPM,
-        torque=torque,
-        fuel_rate=_map_rates(mwhere, speed_rpm, torque, values, kinds[0]),
-        full_load=full_load,
-        idle_speed=idle_speed,
-        idle_fuel_rate=_number(f"{where} idle_fuel_rate_g_per_s", data["idle_fuel_rate_g_per_s"]) * 1e-3,
-        displacement=_number(f"{where} displacement_l", data["displacement_l"]) * 1e-3 if "displacement_l" in data else math.nan,
-        **common,
-    )
+    return BsfcMapEngine(speed=speed_rpm * RAD_S_PER_RPM, torque=torque,
+                         fuel_rate=_map_rates(mwhere, speed_rpm, torque, values, kinds[0]), **kw)
 
 
 _CSV_META = ("name", "fuel", "displacement_l", "idle_speed_rpm", "idle_fuel_rate_g_per_s",
@@ -288,17 +269,14 @@ def load_engine(path: str | os.PathLike):
         return parse_engine_csv(path.read_text(encoding="utf-8"), origin=str(path), name=path.stem)
     if suffix != ".toml":
         raise InputError("--engine", str(path), "a .toml or .csv engine file")
-    with path.open("rb") as stream:
-        data = tomllib.load(stream)
-    for table in data:
-        if table != "engine":
-            raise InputError(f"{path}: [{table}]", "table", "the single table [engine]")
-    if "engine" not in data:
-        raise InputError(f"{path}: [engine]", "missing", "a required table")
-    try:
+    data = read_toml(path)
+    with file_errors(path):
+        for table in data:
+            if table != "engine":
+                raise InputError(table, data[table], "the single table [engine]")
+        if "engine" not in data:
+            raise InputError("engine", "missing", "a required table")
         return engine_from_dict(data["engine"], name=path.stem, source=str(path))
-    except InputError as exc:
-        raise InputError(f"{path}: {exc.field}", exc.value, exc.allowed) from None
 
 
 @functools.cache

@@ -20,93 +20,81 @@ is the test mass *with* the KERS, plus two optional tables read here::
 
 from __future__ import annotations
 
-import math
 import os
-import tomllib
 from pathlib import Path
 
 from toroidal.driveline.vehicle_file import driveline_from_dict
 from toroidal.errors import InputError
-from toroidal.fuel.compare import ARTICLE_KERS_MASS, FuelSetup
+from toroidal.fuel.compare import FuelSetup
 from toroidal.fuel.engine import RAD_S_PER_RPM
 from toroidal.fuel.engine_file import default_engine
-from toroidal.fuel.gearbox import DirectDrive, StepGearbox
+from toroidal.fuel.gearbox import GEAR_STRATEGIES, DirectDrive, StepGearbox
+from toroidal.io.schema import (
+    Key,
+    LibraryDefault,
+    Table,
+    build,
+    file_errors,
+    read_toml,
+    renamed_error,
+    validate,
+)
 
-__all__ = ["fuel_setup_from_dict", "load_fuel_setup"]
+__all__ = ["GEARBOX_TABLE", "KERS_TABLE", "fuel_setup_from_dict", "load_fuel_setup"]
 
-_GEARBOX_KEYS = ("type", "ratios", "efficiency", "strategy", "upshift_speeds_kph", "min_drive_speed_rpm",
-                 "launch_speed_rpm", "source")
-
-
-def _num(where, value):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InputError(where, value, "a finite number")
-    return float(value)
+#: ``[kers]``: the KERS mass included in ``[vehicle] mass_kg``.
+KERS_TABLE = Table("kers", (Key("mass_kg", attr="kers_mass", unit="kg", default=LibraryDefault(FuelSetup, "kers_mass")),))
+#: ``[gearbox]`` (``type = "direct"`` takes only ``efficiency`` and ``source``).
+GEARBOX_TABLE = Table("gearbox", (
+    Key("type", "string", choices=("step", "direct")),
+    Key("ratios", "numbers", default=LibraryDefault(StepGearbox, "ratios")),
+    Key("efficiency", default=LibraryDefault(StepGearbox, "efficiency")),
+    Key("strategy", "string", choices=GEAR_STRATEGIES, default=LibraryDefault(StepGearbox, "strategy")),
+    Key("upshift_speeds_kph", "numbers", attr="upshift_speeds", unit="km/h", factor=1 / 3.6,
+        default=LibraryDefault(StepGearbox, "upshift_speeds")),
+    Key("min_drive_speed_rpm", attr="min_drive_speed", unit="rpm", factor=RAD_S_PER_RPM),
+    Key("launch_speed_rpm", attr="launch_speed", unit="rpm", factor=RAD_S_PER_RPM),
+    Key("source", "string"),
+))
+_DIRECT = ("type", "efficiency", "source")
 
 
 def _gearbox(data: dict):
-    if not isinstance(data, dict):
-        raise InputError("[gearbox]", data, "a TOML table")
-    for key, value in data.items():
-        if key not in _GEARBOX_KEYS:
-            raise InputError(f"[gearbox] {key}", value, "one of the keys " + ", ".join(_GEARBOX_KEYS))
-    kind = data.get("type", "step")
+    kind = validate(GEARBOX_TABLE, data).get("type", "step")
     if kind == "direct":
-        extra = set(data) - {"type", "efficiency", "source"}
+        extra = sorted(set(data) - set(_DIRECT))
         if extra:
-            first = min(extra)
-            raise InputError(f"[gearbox] {first}", data[first], "only efficiency with type = 'direct'")
-        kw = {"efficiency": _num("[gearbox] efficiency", data["efficiency"])} if "efficiency" in data else {}
-        return DirectDrive(**kw)
-    if kind != "step":
-        raise InputError("[gearbox] type", kind, "'step' or 'direct'")
-    kw = {}
-    if "ratios" in data:
-        if not isinstance(data["ratios"], list):
-            raise InputError("[gearbox] ratios", data["ratios"], "a list of numbers")
-        kw["ratios"] = tuple(_num(f"[gearbox] ratios[{i}]", r) for i, r in enumerate(data["ratios"]))
-    if "efficiency" in data:
-        kw["efficiency"] = _num("[gearbox] efficiency", data["efficiency"])
-    if "strategy" in data:
-        kw["strategy"] = data["strategy"]
-    if "upshift_speeds_kph" in data:
-        if not isinstance(data["upshift_speeds_kph"], list):
-            raise InputError("[gearbox] upshift_speeds_kph", data["upshift_speeds_kph"], "a list of numbers")
-        kw["upshift_speeds"] = tuple(_num(f"[gearbox] upshift_speeds_kph[{i}]", v) / 3.6
-                                     for i, v in enumerate(data["upshift_speeds_kph"]))
-    elif "ratios" in data:
-        raise InputError("[gearbox] upshift_speeds_kph", "missing", "upshift speeds for the given ratios (one fewer)")
-    for key, name in (("min_drive_speed_rpm", "min_drive_speed"), ("launch_speed_rpm", "launch_speed")):
-        if key in data:
-            kw[name] = _num(f"[gearbox] {key}", data[key]) * RAD_S_PER_RPM
-    if "source" in data:
-        kw["source"] = str(data["source"])
-    return StepGearbox(**kw)
+            raise InputError(f"gearbox.{extra[0]}", data[extra[0]], "only efficiency with type = 'direct'")
+        return build(DirectDrive, Table("gearbox", tuple(k for k in GEARBOX_TABLE.keys if k.name in _DIRECT[1:])),
+                     {k: v for k, v in data.items() if k != "type"})
+    if "ratios" in data and "upshift_speeds_kph" not in data:
+        raise InputError("gearbox.upshift_speeds_kph", "missing", "upshift speeds for the given ratios (one fewer)")
+    table = Table("gearbox", GEARBOX_TABLE.keys[1:])
+    gearbox = build(StepGearbox, table, {k: v for k, v in data.items() if k != "type"})
+    return gearbox
 
 
 def fuel_setup_from_dict(data: dict, *, engine=None, name: str = "vehicle", source: str = "") -> FuelSetup:
     """A :class:`FuelSetup` from a parsed vehicle document (layout in the module docstring)."""
     data = dict(data)
-    kers = data.pop("kers", {})
+    kers_table = data.pop("kers", {})
+    kers = validate(KERS_TABLE, kers_table, fill_defaults=True)
     gearbox = data.pop("gearbox", None)
-    if not isinstance(kers, dict):
-        raise InputError("[kers]", kers, "a TOML table")
-    for key in kers:
-        if key != "mass_kg":
-            raise InputError(f"[kers] {key}", kers[key], "the key mass_kg")
-    mass = _num("[kers] mass_kg", kers["mass_kg"]) if "mass_kg" in kers else ARTICLE_KERS_MASS
-    return FuelSetup(
-        driveline=driveline_from_dict(data, name=name, source=source),
-        engine=default_engine() if engine is None else engine,
-        transmission=_gearbox(gearbox) if gearbox is not None else (
+    kw = {
+        "driveline": driveline_from_dict(data, name=name, source=source),
+        "engine": default_engine() if engine is None else engine,
+        "transmission": _gearbox(gearbox) if gearbox is not None else (
             StepGearbox() if engine is None or engine.speed_dependent else DirectDrive()),
-        kers_mass=mass,
-    )
+    }
+    try:
+        return FuelSetup(**kw, **kers)
+    except InputError as exc:
+        raise renamed_error(exc, KERS_TABLE, "kers", kers_table) from None
 
 
 def load_fuel_setup(path: str | os.PathLike, *, engine=None) -> FuelSetup:
-    """Read a vehicle TOML file for the fuel model (see the module docstring)."""
+    """Read a vehicle TOML file for the fuel model (see the module docstring); errors name the file."""
     path = Path(path)
-    with path.open("rb") as stream:
-        data = tomllib.load(stream)
-    return fuel_setup_from_dict(data, engine=engine, name=path.stem, source=str(path))
+    data = read_toml(path)
+    with file_errors(path):
+        return fuel_setup_from_dict(data, engine=engine, name=path.stem, source=str(path))

@@ -61,7 +61,6 @@ as failed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -70,8 +69,17 @@ import numpy as np
 from toroidal.driveline import vehicle_file
 from toroidal.errors import InputError
 from toroidal.io import config
-from toroidal.studies.metrics import expand_metric_names, metric_columns
-from toroidal.variator.performance import ModelOptions
+from toroidal.io.schema import Key, LibraryDefault, Table, check_value, validate
+from toroidal.studies.definition import (
+    DEFAULT_OPTIMISE_METRIC,
+    Constraint,
+    OptimiseSpec,
+    Parameter,
+    Study,
+    StudyOptions,
+    Variable,
+)
+from toroidal.studies.metrics import expand_metric_names
 
 __all__ = [
     "DEFAULT_OPTIMISE_METRIC",
@@ -88,9 +96,6 @@ __all__ = [
     "study_from_dict",
 ]
 
-#: The article's headline number (section 5.3) is the FTP-75 boost.
-DEFAULT_OPTIMISE_METRIC = "kers_boost.ftp75"
-
 #: Most cases of a study (and values of one range), checked before any list is expanded.
 #: At the cost model's ~1 s per case with every metric (toroidal.studies.batching) this is
 #: ~28 CPU hours; the records take ~2 kB each on disk.
@@ -98,32 +103,41 @@ MAX_CASES = 100_000
 #: Largest order of the contact quadrature (the kernel takes any even order >= 4; the cost
 #: of a contact grows with radial x angular points, 48 x 48 by default).
 MAX_QUADRATURE_ORDER = 256
-#: Keys whose values are strings (names); every other study key takes a number.
-STRING_KEYS = ("variator.base", "variator.name", "variator.source", "variator.lubricant.name",
-               "vehicle.name", "vehicle.source", "flywheel.source", "final_multiplier.source", "clutch.source")
-#: Keys whose values are whole numbers.
-INTEGER_KEYS = tuple(f"variator.{k}" for k in config.VARIATOR_INTEGER_KEYS)
 _NAME_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-")
-_TOP = ("study", "options", "variator", "vehicle", "flywheel", "final_multiplier", "clutch", "parameter", "optimise", "plot")
 _CASE_TABLES = ("variator", "vehicle", "flywheel", "final_multiplier", "clutch")
+#: The tables of a study's case: those of the variator file (``[variator]`` with ``base``,
+#: ``ratio_spread`` and the sub-tables ``material`` and ``lubricant``) and of the vehicle file.
+CASE = Table("", (
+    config.VARIATOR_TABLE.with_keys(config.VARIATOR_FILE["base"], Key("ratio_spread"),
+                                    Table("material", config.MATERIAL_TABLE.keys),
+                                    Table("lubricant", config.LUBRICANT_TABLE.keys)),
+    *vehicle_file.VEHICLE_FILE.keys,
+))
+
+
+def _leaves(table: Table, prefix: str = "") -> list[tuple[str, Key]]:
+    out = []
+    for k in table.keys:
+        out += _leaves(k, f"{prefix}{k.name}.") if isinstance(k, Table) else [(prefix + k.name, k)]
+    return out
+
+
+#: Keys whose values are strings (names); every other study key takes a number.
+STRING_KEYS = tuple(p for p, k in _leaves(CASE) if k.kind == "string")
+#: Keys whose values are whole numbers.
+INTEGER_KEYS = tuple(p for p, k in _leaves(CASE) if k.kind == "integer")
 
 
 def allowed_paths() -> dict[str, tuple[str, ...]]:
     """Table -> keys a study may set or vary (the keys of the variator and vehicle files)."""
-    keys = config.VARIATOR_FILE_KEYS
-    v = (*keys["variator"], "base", "ratio_spread")
-    v += tuple(f"material.{k}" for k in keys["material"])
-    v += tuple(f"lubricant.{k}" for k in keys["lubricant"])
-    return {"variator": v, **vehicle_file.FILE_KEYS}
+    return {t.name: tuple(p for p, _ in _leaves(t)) for t in CASE.keys}
 
 
 def _check_path(path: Any, field_: str) -> str:
     if not isinstance(path, str):
         raise InputError(field_, path, "a dotted path such as 'variator.cone_angle_deg'")
-    table, _, key = path.partition(".")
-    allowed = allowed_paths()
-    if table not in allowed or key not in allowed[table]:
-        options = ", ".join(f"{t}.{k}" for t, keys in allowed.items() for k in keys)
+    if not isinstance(CASE.lookup(path), Key):
+        options = ", ".join(f"{t}.{k}" for t, keys in allowed_paths().items() for k in keys)
         raise InputError(field_, path, f"a dotted path of the study's case, one of {options}")
     return path
 
@@ -165,63 +179,27 @@ def _check_count(count: float, field_: str, value: Any) -> None:
 
 
 def _check_value(path: str, value: Any, field_: str) -> None:
-    """A value of a study key has the key's type (a string for names, else a number)."""
-    if path in STRING_KEYS:
-        if not isinstance(value, str):
-            raise InputError(field_, value, f"a string (the value of {path})")
-    elif path in INTEGER_KEYS:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise InputError(field_, value, f"a whole number (the value of {path})")
-    elif isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InputError(field_, value, f"a finite number (the value of {path})")
+    """A value of a study key has the key's type, range and choices (:data:`CASE`)."""
+    check_value(CASE.lookup(path), value, field_)
 
 
 def _number(value, field_: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InputError(field_, value, "a finite number")
-    return float(value)
+    return check_value(Key(field_), value, field_)
 
 
-def _integer(value, field_: str, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise InputError(field_, value, f"a whole number >= {low}")
-    return int(value)
-
-
-def _table(data, field_: str, keys) -> dict:
-    if not isinstance(data, dict):
-        raise InputError(field_, data, "a TOML table")
-    for k in data:
-        if k not in keys:
-            raise InputError(f"{field_}.{k}", data[k], "one of the keys " + ", ".join(keys))
-    return data
-
-
-@dataclass(frozen=True)
-class Parameter:
-    """One varied input.
-
-    Attributes
-    ----------
-    path : str
-        Dotted path in file keys (``"variator.cone_angle_deg"``).
-    kind : {"values", "range", "lhs"}
-    values : tuple
-        The values of a list or range (empty for ``lhs``).
-    low, high : float or None
-        Bounds of a Latin hypercube parameter.
-    """
-
-    path: str
-    kind: str
-    values: tuple = ()
-    low: float | None = None
-    high: float | None = None
+PARAMETER_TABLE = Table("parameter", (
+    Key("path", "any", required=True),
+    Key("values", "any"),
+    Table("range", (Key("start", required=True), Key("stop", required=True), Key("num", "integer", low=1),
+                    Key("step", low=0.0, low_open=True))),
+    Table("lhs", (Key("low", required=True), Key("high", required=True))),
+), array=True)
 
 
 def _parameter(entry, i: int) -> Parameter:
     where = f"parameter[{i}]"
-    _table(entry, where, ("path", "values", "range", "lhs"))
+    spec = Table("parameter", PARAMETER_TABLE.keys)
+    checked = validate(spec, entry, where)
     path = _check_path(entry.get("path"), f"{where}.path")
     kinds = [k for k in ("values", "range", "lhs") if k in entry]
     if len(kinds) != 1:
@@ -237,111 +215,51 @@ def _parameter(entry, i: int) -> Parameter:
         return Parameter(path, kind, tuple(vals))
     if path in STRING_KEYS or path in INTEGER_KEYS:
         raise InputError(f"{where}.{kind}", entry[kind], f"values = [...] (a {kind} is for continuous numeric keys)")
+    r = checked[kind]
     if kind == "range":
-        r = _table(entry["range"], f"{where}.range", ("start", "stop", "num", "step"))
-        for k in ("start", "stop"):
-            if k not in r:
-                raise InputError(f"{where}.range.{k}", None, "a number (the key is required)")
-        start, stop = _number(r["start"], f"{where}.range.start"), _number(r["stop"], f"{where}.range.stop")
+        start, stop = r["start"], r["stop"]
         if ("num" in r) == ("step" in r):
-            raise InputError(f"{where}.range", r, "exactly one of num (points) or step")
+            raise InputError(f"{where}.range", entry["range"], "exactly one of num (points) or step")
         if stop < start:
-            raise InputError(f"{where}.range", r, "start <= stop (the range is reversed)")
+            raise InputError(f"{where}.range", entry["range"], "start <= stop (the range is reversed)")
         if "num" in r:
             num = r["num"]
-            if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-                raise InputError(f"{where}.range.num", num, "a whole number >= 1 (the range is empty)")
             if num > 1 and stop == start:
-                raise InputError(f"{where}.range", r, "start < stop for num > 1 (the range is empty)")
+                raise InputError(f"{where}.range", entry["range"], "start < stop for num > 1 (the range is empty)")
             _check_count(num, f"{where}.range.num", num)
             values = np.linspace(start, stop, num)
         else:
-            step = _number(r["step"], f"{where}.range.step")
-            if step <= 0:
-                raise InputError(f"{where}.range.step", step, "a number > 0")
+            step = r["step"]
             count = (stop - start) / step  # counted before any array is made
             _check_count(count + 1, f"{where}.range.step", step)
             n = math.floor(count * (1 + 1e-12)) + 1  # stop included to round-off
             values = start + step * np.arange(n)
         return Parameter(path, kind, tuple(float(v) for v in values))
-    r = _table(entry["lhs"], f"{where}.lhs", ("low", "high"))
-    for k in ("low", "high"):
-        if k not in r:
-            raise InputError(f"{where}.lhs.{k}", None, "a number (the key is required)")
-    low, high = _number(r["low"], f"{where}.lhs.low"), _number(r["high"], f"{where}.lhs.high")
-    if not low < high:
-        raise InputError(f"{where}.lhs", r, "low < high (the interval is empty or reversed)")
-    return Parameter(path, kind, (), low, high)
+    if not r["low"] < r["high"]:
+        raise InputError(f"{where}.lhs", entry["lhs"], "low < high (the interval is empty or reversed)")
+    return Parameter(path, kind, (), r["low"], r["high"])
 
 
-@dataclass(frozen=True)
-class StudyOptions:
-    """Numerical settings of the case computations (part of every case's hash, except
-    ``cases_per_task``).
+def _option(name: str, kind: str = "integer", low: float = 1, low_open: bool = False) -> Key:
+    return Key(name, kind, low=low, low_open=low_open, default=LibraryDefault(StudyOptions, name))
 
-    Attributes
-    ----------
-    ratio_nodes : int
-        Optimal-efficiency nodes, uniform over the ratio range (31: the KERS default of
-        :data:`toroidal.driveline.cvt.DEFAULT_RATIO_NODES`).
-    saturation_ratios : int
-        Ratios of the saturation metric, geometrically spaced over the range (3: the two
-        ends, where saturation is lowest, and s = 1).
-    saturation_bisections : int
-        Bisection steps of :func:`~toroidal.variator.curves.saturation` for output-limited
-        ratios. 20 halvings of the ~25-wide log-creep bracket give 2e-5 in log creep, far
-        below the 1e-4 resolution at which t_sat (flat near saturation) is reported.
-    quadrature : (int, int)
-        (radial, angular) order of the contact quadrature; (48, 32) with the core's radial
-        split and angular rule is the core's default (``DEFAULT_DISC_ORDER``).
-    final_multiplier_min, final_multiplier_max, final_multiplier_grid_step : float
-        Search of :func:`~toroidal.kers.final_multiplier.optimise_final_multiplier`.
-    cases_per_task : int
-        Cases per Dask task; 0 lets the engine's cost model choose.
-    """
 
-    ratio_nodes: int = 31
-    saturation_ratios: int = 3
-    saturation_bisections: int = 20
-    quadrature: tuple[int, int] = (48, 32)
-    final_multiplier_min: float = 4.0
-    final_multiplier_max: float = 60.0
-    final_multiplier_grid_step: float = 1.0
-    cases_per_task: int = 0
-
-    @property
-    def model_options(self) -> ModelOptions:
-        """Variator solver options for these settings."""
-        from toroidal.contact.quadrature import DEFAULT_DISC_ORDER
-
-        return ModelOptions(disc_order=(*self.quadrature, *DEFAULT_DISC_ORDER[2:]))
-
-    def hashed(self) -> dict:
-        """The settings that change results (everything but ``cases_per_task``)."""
-        return {
-            "ratio_nodes": self.ratio_nodes,
-            "saturation_ratios": self.saturation_ratios,
-            "saturation_bisections": self.saturation_bisections,
-            "quadrature": list(self.quadrature),
-            "final_multiplier": [self.final_multiplier_min, self.final_multiplier_max, self.final_multiplier_grid_step],
-        }
+OPTIONS_TABLE = Table("options", (
+    _option("ratio_nodes", low=2),
+    _option("saturation_ratios"),
+    _option("saturation_bisections"),
+    Key("quadrature", "any", default=LibraryDefault(StudyOptions, "quadrature")),
+    _option("final_multiplier_min", "number", 0.0, True),
+    _option("final_multiplier_max", "number", 0.0, True),
+    _option("final_multiplier_grid_step", "number", 0.0, True),
+    _option("cases_per_task", low=0),
+))
 
 
 def _options(data) -> StudyOptions:
-    keys = ("ratio_nodes", "saturation_ratios", "saturation_bisections", "quadrature",
-            "final_multiplier_min", "final_multiplier_max", "final_multiplier_grid_step", "cases_per_task")
-    _table(data, "options", keys)
-    kw: dict[str, Any] = {}
-    if "ratio_nodes" in data:
-        kw["ratio_nodes"] = _integer(data["ratio_nodes"], "options.ratio_nodes", 2)
-    if "saturation_ratios" in data:
-        kw["saturation_ratios"] = _integer(data["saturation_ratios"], "options.saturation_ratios", 1)
-    if "saturation_bisections" in data:
-        kw["saturation_bisections"] = _integer(data["saturation_bisections"], "options.saturation_bisections", 1)
-    if "cases_per_task" in data:
-        kw["cases_per_task"] = _integer(data["cases_per_task"], "options.cases_per_task", 0)
-    if "quadrature" in data:
-        q = data["quadrature"]
+    kw = validate(OPTIONS_TABLE, data)
+    if "quadrature" in kw:
+        q = kw["quadrature"]
         allowed = f"[radial, angular] orders, even whole numbers in [4, {MAX_QUADRATURE_ORDER}]"
         if not isinstance(q, list) or len(q) != 2:
             raise InputError("options.quadrature", q, allowed)
@@ -350,167 +268,78 @@ def _options(data) -> StudyOptions:
                 raise InputError(f"options.quadrature[{i}]", n, "an even whole number in "
                                  f"[4, {MAX_QUADRATURE_ORDER}] (the contact quadrature's orders)")
         kw["quadrature"] = (q[0], q[1])
-    for k in ("final_multiplier_min", "final_multiplier_max", "final_multiplier_grid_step"):
-        if k in data:
-            kw[k] = _number(data[k], f"options.{k}")
-            if kw[k] <= 0:
-                raise InputError(f"options.{k}", data[k], "a number > 0")
     opts = StudyOptions(**kw)
     if not opts.final_multiplier_min < opts.final_multiplier_max:
         raise InputError("options.final_multiplier_max", opts.final_multiplier_max, "a number > final_multiplier_min")
     return opts
 
 
-@dataclass(frozen=True)
-class Variable:
-    """A continuous design variable of an optimisation: dotted path and bounds (file units)."""
-
-    path: str
-    low: float
-    high: float
+def _optimise_key(name: str, kind: str = "integer", low: float = 1, low_open: bool = False) -> Key:
+    return Key(name, kind, low=low, low_open=low_open, default=LibraryDefault(OptimiseSpec, name))
 
 
-@dataclass(frozen=True)
-class Constraint:
-    """``lower <= metric <= upper`` on a result column (either bound may be None)."""
-
-    metric: str
-    lower: float | None = None
-    upper: float | None = None
-
-    def violation(self, value: float) -> float:
-        """Relative amount by which ``value`` breaks the constraint (0 if it holds). [-]"""
-        v = 0.0
-        if self.lower is not None and value < self.lower:
-            v += (self.lower - value) / max(abs(self.lower), 1e-300)
-        if self.upper is not None and value > self.upper:
-            v += (value - self.upper) / max(abs(self.upper), 1e-300)
-        return v
-
-
-@dataclass(frozen=True)
-class OptimiseSpec:
-    """The ``[optimise]`` table.
-
-    Attributes
-    ----------
-    metric : str
-        Result column to optimise (default ``"kers_boost.ftp75"``).
-    maximise : bool
-    variables : tuple of Variable
-    constraints : tuple of Constraint
-    popsize : int
-        Population size multiplier of differential evolution (population = popsize x
-        number of variables).
-    maxiter : int
-        Most generations.
-    tol : float
-        Relative convergence tolerance of differential evolution.
-    seed : int
-    """
-
-    metric: str = DEFAULT_OPTIMISE_METRIC
-    maximise: bool = True
-    variables: tuple[Variable, ...] = ()
-    constraints: tuple[Constraint, ...] = ()
-    popsize: int = 8
-    maxiter: int = 20
-    tol: float = 0.01
-    seed: int = 1
+OPTIMISE_TABLE = Table("optimise", (
+    Key("metric", "string", default=LibraryDefault(OptimiseSpec, "metric")),
+    Key("maximise", "bool", default=LibraryDefault(OptimiseSpec, "maximise")),
+    Table("variable", (Key("path", "any", required=True), Key("low", required=True), Key("high", required=True)),
+          array=True),
+    Table("constraint", (Key("metric", "any", required=True), Key("lower"), Key("upper")), array=True),
+    _optimise_key("popsize"),
+    _optimise_key("maxiter"),
+    _optimise_key("tol", "number", 0.0, True),
+    _optimise_key("seed", low=0),
+))
 
 
 def _optimise(data, columns: list[str]) -> OptimiseSpec:
-    _table(data, "optimise", ("metric", "maximise", "variable", "constraint", "popsize", "maxiter", "tol", "seed"))
-    metric = data.get("metric", DEFAULT_OPTIMISE_METRIC)
+    kw = validate(OPTIMISE_TABLE, data, fill_defaults=True)
+    metric = kw["metric"]
     if metric not in columns:
         raise InputError("optimise.metric", metric, "a result column of the study: " + ", ".join(columns))
-    maximise = data.get("maximise", True)
-    if not isinstance(maximise, bool):
-        raise InputError("optimise.maximise", maximise, "true or false")
-    entries = data.get("variable", [])
-    if not isinstance(entries, list) or not entries:
+    entries = kw.pop("variable", [])
+    if not entries:
         raise InputError("optimise.variable", entries, "one or more [[optimise.variable]] tables")
     variables = []
     for i, e in enumerate(entries):
         where = f"optimise.variable[{i}]"
-        _table(e, where, ("path", "low", "high"))
-        path = _check_path(e.get("path"), f"{where}.path")
+        path = _check_path(e["path"], f"{where}.path")
         if path == "variator.base":
             raise InputError(f"{where}.path", path, "a continuous (numeric) key")
-        low, high = _number(e.get("low"), f"{where}.low"), _number(e.get("high"), f"{where}.high")
-        if not low < high:
-            raise InputError(f"{where}", {"low": low, "high": high}, "low < high")
-        variables.append(Variable(path, low, high))
+        if not e["low"] < e["high"]:
+            raise InputError(f"{where}", {"low": e["low"], "high": e["high"]}, "low < high")
+        variables.append(Variable(path, e["low"], e["high"]))
     if len({v.path for v in variables}) != len(variables):
         raise InputError("optimise.variable", [v.path for v in variables], "distinct paths")
     constraints = []
-    for i, e in enumerate(data.get("constraint", [])):
+    for i, e in enumerate(kw.pop("constraint", [])):
         where = f"optimise.constraint[{i}]"
-        _table(e, where, ("metric", "lower", "upper"))
-        if e.get("metric") not in columns:
-            raise InputError(f"{where}.metric", e.get("metric"), "a result column of the study: " + ", ".join(columns))
-        lower = _number(e["lower"], f"{where}.lower") if "lower" in e else None
-        upper = _number(e["upper"], f"{where}.upper") if "upper" in e else None
+        if e["metric"] not in columns:
+            raise InputError(f"{where}.metric", e["metric"], "a result column of the study: " + ", ".join(columns))
+        lower, upper = e.get("lower"), e.get("upper")
         if lower is None and upper is None:
-            raise InputError(where, e, "a lower and/or an upper bound")
+            raise InputError(where, data["constraint"][i], "a lower and/or an upper bound")
         if lower is not None and upper is not None and lower > upper:
-            raise InputError(where, e, "lower <= upper")
+            raise InputError(where, data["constraint"][i], "lower <= upper")
         constraints.append(Constraint(e["metric"], lower, upper))
-    kw = {}
-    for k, low in (("popsize", 1), ("maxiter", 1), ("seed", 0)):
-        if k in data:
-            kw[k] = _integer(data[k], f"optimise.{k}", low)
-    if "tol" in data:
-        kw["tol"] = _number(data["tol"], "optimise.tol")
-        if kw["tol"] <= 0:
-            raise InputError("optimise.tol", data["tol"], "a number > 0")
-    return OptimiseSpec(metric, maximise, tuple(variables), tuple(constraints), **kw)
+    return OptimiseSpec(**{**kw, "variables": tuple(variables), "constraints": tuple(constraints)})
 
 
-@dataclass(frozen=True, eq=False)
-class Study:
-    """A validated study file.
+def _study_key(name: str, kind: str, **kw) -> Key:
+    return Key(name, kind, default=LibraryDefault(Study, name), **kw)
 
-    Attributes
-    ----------
-    name, description : str
-    base : dict
-        The base case in file keys: ``{"variator": {...}, "vehicle": {...}, "flywheel": {...},
-        "final_multiplier": {...}, "clutch": {...}}``.
-    cycles : tuple of str
-    metrics : tuple of str
-        Metric names (aliases expanded).
-    parameters : tuple of Parameter
-    samples, seed : int
-        Latin hypercube size and seed.
-    options : StudyOptions
-    optimise : OptimiseSpec or None
-    plot : dict
-    document : dict
-        The parsed file, for provenance.
-    """
 
-    name: str
-    description: str
-    base: dict
-    cycles: tuple[str, ...]
-    metrics: tuple[str, ...]
-    parameters: tuple[Parameter, ...] = ()
-    samples: int = 0
-    seed: int = 0
-    options: StudyOptions = field(default_factory=StudyOptions)
-    optimise: OptimiseSpec | None = None
-    plot: dict = field(default_factory=dict)
-    document: dict = field(default_factory=dict)
-
-    @property
-    def metric_columns(self) -> list[str]:
-        """Result columns of the metrics, per cycle where it applies."""
-        return metric_columns(self.metrics, self.cycles)
-
-    @property
-    def parameter_paths(self) -> list[str]:
-        return [p.path for p in self.parameters]
+STUDY_TABLE = Table("study", (
+    Key("name", "string"),
+    Key("description", "string", default=""),
+    Key("cycles", "any", default=["ftp75"]),
+    Key("metrics", "any", default=["all"]),
+    _study_key("samples", "integer", low=0),
+    _study_key("seed", "integer", low=0),
+))
+PLOT_TABLE = Table("plot", (Key("x", "any"), Key("series", "any"), Key("metrics", "any")))
+#: The top level of a study file (the case tables are checked key by key against :data:`CASE`).
+STUDY_FILE = Table("", (STUDY_TABLE, OPTIONS_TABLE, *(Key(t, "any") for t in _CASE_TABLES), PARAMETER_TABLE,
+                        OPTIMISE_TABLE, PLOT_TABLE))
 
 
 def study_from_dict(data: dict, *, name: str = "study") -> Study:
@@ -526,11 +355,9 @@ def study_from_dict(data: dict, *, name: str = "study") -> Study:
 
     if not isinstance(data, dict):
         raise InputError("study file", data, "a TOML document")
-    for k, value in data.items():
-        if k not in _TOP:
-            raise InputError(k, value, "one of the top-level tables " + ", ".join(_TOP))
-    s = _table(data.get("study", {}), "study", ("name", "description", "cycles", "metrics", "samples", "seed"))
-    cycles = s.get("cycles", ["ftp75"])
+    validate(STUDY_FILE, data, "")
+    s = validate(STUDY_TABLE, data.get("study", {}), fill_defaults=True)
+    cycles = s["cycles"]
     if not isinstance(cycles, list) or not cycles:
         raise InputError("study.cycles", cycles, "a non-empty list of cycle names")
     for i, c in enumerate(cycles):
@@ -538,7 +365,7 @@ def study_from_dict(data: dict, *, name: str = "study") -> Study:
             raise InputError(f"study.cycles[{i}]", c, "one of the shipped cycles " + ", ".join(CYCLE_NAMES))
     if len(set(cycles)) != len(cycles):
         raise InputError("study.cycles", cycles, "distinct cycle names")
-    metrics = expand_metric_names(s.get("metrics", ["all"]))
+    metrics = expand_metric_names(s["metrics"])
     base = {}
     for t in _CASE_TABLES:
         table = data.get(t, {})
@@ -571,19 +398,17 @@ def study_from_dict(data: dict, *, name: str = "study") -> Study:
         raise InputError("variator.base", None, "a base variator (shtv, sftv or dftv) when the study sets or varies "
                          "variator keys without a complete [variator] table")
     has_lhs = any(p.kind == "lhs" for p in params)
-    samples = _integer(s.get("samples", 0), "study.samples", 0)
+    samples = s["samples"]
     if has_lhs and samples < 1:
         raise InputError("study.samples", samples, "a whole number >= 1 (Latin hypercube parameters are present)")
     if samples and not has_lhs:
         raise InputError("study.samples", samples, "0 or absent (no lhs parameter)")
-    seed = _integer(s.get("seed", 0), "study.seed", 0)
+    seed = s["seed"]
     count = max(samples, 1) * math.prod(len(p.values) for p in params if p.kind != "lhs")
     _check_count(count, "parameter", f"{count} cases")
     options = _options(data.get("options", {}))
-    plot = _table(data.get("plot", {}), "plot", ("x", "series", "metrics"))
-    description = s.get("description", "")
-    if not isinstance(description, str):
-        raise InputError("study.description", description, "a string")
+    plot = validate(PLOT_TABLE, data.get("plot", {}))
+    description = s["description"]
     study = Study(
         name=_study_name(s["name"]) if "name" in s else safe_name(name),
         description=description,
