@@ -6,7 +6,6 @@ Top-level imports are stdlib only; the physics is imported inside the handler.
 from __future__ import annotations
 
 import argparse
-import json
 
 __all__ = ["register"]
 
@@ -45,7 +44,9 @@ def _run_fuel(args) -> int:
         ratio = float(check_positive("--final-multiplier-ratio", args.final_multiplier_ratio))
     comparison = compare_variants(setup, cycle, variator_efficiency(args.variator), final_multiplier_ratio=ratio)
     if args.json:
-        print(json.dumps(comparison.to_dict(), indent=2, allow_nan=False))
+        from toroidal.jsonable import dumps
+
+        print(dumps(comparison.to_dict(), indent=2))
         return 0
     k = comparison.kers
     print(f"Fuel on {cycle.name!r} ({comparison.distance / 1e3:.3f} km): engine {setup.engine.name} "

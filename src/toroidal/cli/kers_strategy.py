@@ -5,8 +5,6 @@ Only argparse/stdlib at the top; the physics is imported inside :func:`run` (``d
 
 from __future__ import annotations
 
-import json
-
 __all__ = ["STRATEGY_CHOICES", "add_arguments", "run"]
 
 #: Names accepted by ``--strategy`` (the causal ones are in toroidal.kers.strategies_dp.CAUSAL_STRATEGIES).
@@ -36,7 +34,9 @@ def add_arguments(parser) -> None:
 
 
 def _print_json(obj) -> None:
-    print(json.dumps(obj, indent=2, allow_nan=False))
+    from toroidal.jsonable import dumps
+
+    print(dumps(obj, indent=2))
 
 
 def _print_text(result, summary, optimised) -> None:

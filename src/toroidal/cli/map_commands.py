@@ -5,7 +5,6 @@ Units at this boundary: torques in N m, speeds in rpm (converted to SI here, onc
 
 from __future__ import annotations
 
-import json
 import math
 
 __all__ = ["register"]
@@ -57,7 +56,9 @@ def _run_map(args) -> int:
     if args.out is not None:
         result.save(args.out)
     if args.json:
-        print(json.dumps(result.to_dict(), allow_nan=False))
+        from toroidal.jsonable import dumps
+
+        print(dumps(result.to_dict()))
         return 0
     n_s, n_t, n_w = result.shape
     print(f"Efficiency map of {result.variator!r}, {result.law} clamping law: {n_s} ratios x {n_t} torques x {n_w} speeds")

@@ -17,8 +17,6 @@ Boundary only, and stdlib only at import time (``toroidal --help`` stays fast).
 from __future__ import annotations
 
 import contextlib
-import json
-import math
 import sys
 import warnings
 
@@ -79,22 +77,9 @@ def warning_messages() -> list[str]:
     return list(_active[-1].messages) if _active else []
 
 
-def _plain(obj):
-    """numpy scalars and arrays -> Python, non-finite floats -> None, tuples -> lists."""
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
-    if hasattr(obj, "tolist") and callable(obj.tolist):  # numpy arrays and scalars
-        return _plain(obj.tolist())
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
-
-
 def emit_json(obj: dict, stream=None) -> None:
     """Print ``obj`` as one JSON object with a ``warnings`` list (see the module docstring)."""
-    payload = _plain(obj)
-    payload["warnings"] = warning_messages()
-    text = json.dumps(payload, indent=2, allow_nan=False, default=str)
+    from toroidal.jsonable import dumps  # stdlib only: no numpy at import time
+
+    text = dumps({**obj, "warnings": warning_messages()}, indent=2)
     print(text, file=sys.stdout if stream is None else stream)

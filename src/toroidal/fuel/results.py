@@ -17,12 +17,10 @@ ENGINE_STATES = ("off", "idle", "cut_off", "firing")
 
 
 def _clean(x):
-    if isinstance(x, (float, np.floating)):
-        x = float(x)
-        return x if math.isfinite(x) else None
-    if isinstance(x, np.integer):
-        return int(x)
-    return x
+    """JSON-ready value (NaN as None): :func:`toroidal.jsonable.to_jsonable`."""
+    from toroidal.jsonable import to_jsonable
+
+    return to_jsonable(x)
 
 
 @dataclass(frozen=True)

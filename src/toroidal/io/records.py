@@ -2,28 +2,17 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from toroidal.jsonable import to_jsonable
 from toroidal.variator.results import ContactResult, OperatingPoint
 
 __all__ = ["json_ready", "operating_point_record"]
 
 
-def json_ready(obj):
-    """Recursively convert numpy values to Python and non-finite floats to None (valid JSON)."""
-    if isinstance(obj, dict):
-        return {k: json_ready(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [json_ready(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return json_ready(obj.tolist())
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
+#: Recursively convert numpy values to Python and non-finite floats to None (valid JSON);
+#: the package's one conversion, :func:`toroidal.jsonable.to_jsonable`.
+json_ready = to_jsonable
 
 
 def _at(value, index):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -221,23 +220,21 @@ class KersResult(ResultDisplay):
 
     def summary(self) -> dict:
         """JSON-ready summary (NaN becomes ``None``)."""
+        from toroidal.jsonable import to_jsonable
 
-        def clean(x):
-            return None if isinstance(x, float) and not math.isfinite(x) else x
-
-        return {
+        return to_jsonable({
             "variator": self.variator,
             "cycle": self.cycle,
             "vehicle": self.vehicle,
             "strategy": self.strategy,
             "law": self.law,
-            "kers_boost": clean(self.kers_boost),
-            "round_trip_efficiency": clean(self.round_trip_efficiency),
+            "kers_boost": self.kers_boost,
+            "round_trip_efficiency": self.round_trip_efficiency,
             "final_multiplier_ratio": self.final_multiplier_ratio,
             "energy_audit_relative_error": self.energy_audit_relative_error,
-            "energies_j": {k: clean(v) for k, v in self.energies.as_dict().items()},
+            "energies_j": self.energies.as_dict(),
             "periods": self.periods,
             "converged": self.converged,
             "initial_flywheel_speed_rad_s": self.initial_flywheel_speed,
             "final_flywheel_speed_rad_s": self.final_flywheel_speed,
-        }
+        })

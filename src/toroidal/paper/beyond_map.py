@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from toroidal.jsonable import to_jsonable
+
 __all__ = ["CSV_FILE", "FIGURE_STEM", "FILES", "LAWS", "BeyondMap", "BeyondRow", "compute_beyond_map", "csv_rows",
            "readme_section", "report_blocks"]
 
@@ -86,10 +88,7 @@ class BeyondMap:
 
     def to_dict(self) -> dict:
         """JSON-ready (NaN as None)."""
-        def clean(d):
-            return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
-
-        return {"grid": self.grid, "rows": [clean(dataclasses.asdict(r)) for r in self.rows]}
+        return to_jsonable({"grid": self.grid, "rows": list(self.rows)})
 
 
 def _axes(settings, variator):

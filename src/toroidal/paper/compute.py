@@ -16,7 +16,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -25,6 +24,7 @@ import numpy as np
 
 from toroidal.cycles import get_cycle
 from toroidal.driveline.cvt import VariatorEfficiency
+from toroidal.jsonable import to_jsonable
 from toroidal.kers.chain import run_kers
 from toroidal.kers.final_multiplier import FinalMultiplierOptimum
 from toroidal.paper.assumptions import Assumption, article_assumptions
@@ -48,20 +48,6 @@ SPIN_CHECK_TORQUES = (0.02, 0.05, 0.08)
 
 #: ``progress(done, total, label)``: called before each step and once at the end.
 ProgressCallback = Callable[[int, int, str], None]
-
-
-def _plain(value):
-    if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
-    if isinstance(value, np.generic):
-        return _plain(value.item())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    return value
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,7 +88,7 @@ class KersCase:
             "grid_boost": self.optimum.grid_boost.tolist(),
             "n_evaluations": self.optimum.n_evaluations,
         }
-        return _plain(summary)
+        return to_jsonable(summary)
 
 
 @dataclass(frozen=True, eq=False)
@@ -173,7 +159,7 @@ class Reproduction:
     def to_dict(self) -> dict:
         """JSON-ready dictionary of all results (SI units, NaN as ``None``)."""
         s = self.settings
-        return _plain(
+        return to_jsonable(
             {
                 "provenance": self.provenance.to_dict(),
                 "settings": s.to_dict(),

@@ -12,12 +12,11 @@ from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
-import numpy as np
-
 from toroidal import __version__
 from toroidal.contact import traction
 from toroidal.cycles import get_cycle
 from toroidal.cycles.registry import CYCLES
+from toroidal.jsonable import to_jsonable
 from toroidal.kers import stepper
 from toroidal.kers.simulate import MAX_PERIODS, SPEED_TOLERANCE
 from toroidal.variator.presets import get_variator
@@ -56,18 +55,11 @@ def _version(name: str) -> str | None:
 
 
 def _clean(value):
+    """JSON-ready provenance (an infinite setting as ``"inf"``; a dataclass with its ``type``)."""
+    plain = to_jsonable(value, nonfinite="text")
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {"type": type(value).__name__, **{k: _clean(v) for k, v in dataclasses.asdict(value).items()}}
-    if isinstance(value, dict):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _clean(value.tolist())
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None if math.isnan(value) else ("inf" if value > 0 else "-inf")
+        return {"type": type(value).__name__, **plain}
+    return plain
     return value
 
 

@@ -29,6 +29,7 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+from toroidal import jsonable
 from toroidal.errors import InputError
 from toroidal.paper import beyond_dp, beyond_map
 from toroidal.paper.report import render_html, render_markdown, report_blocks
@@ -334,7 +335,7 @@ def write_reproduction(repro, directory: os.PathLike | str, *, on_file: FileCall
 
     payload = repro.to_dict()
     payload = {"schema": repro.provenance.schema, **payload, "files": list(EXPECTED_FILES)}
-    (out / "results.json").write_text(json.dumps(payload, indent=1, allow_nan=False, ensure_ascii=False) + "\n", encoding="utf-8")
+    (out / "results.json").write_text(jsonable.dumps(payload, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
     done(out / "results.json")
 
     blocks = report_blocks(repro, list(EXPECTED_FILES))

@@ -17,6 +17,8 @@ import tempfile
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from toroidal import jsonable
+
 __all__ = [
     "CaseRecord",
     "CaseStore",
@@ -126,10 +128,9 @@ class CaseRecord:
     seconds: float = 0.0
 
     def to_json(self) -> str:
-        d = asdict(self)
-        d["values"] = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in self.values.items()}
+        d = asdict(self)  # non-finite values are None in JSON; "nonfinite" keeps them for from_json
         d["nonfinite"] = {k: repr(v) for k, v in self.values.items() if isinstance(v, float) and not math.isfinite(v)}
-        return json.dumps(d, sort_keys=True, indent=1)
+        return jsonable.dumps(d, sort_keys=True, indent=1)
 
     @classmethod
     def from_json(cls, text: str) -> CaseRecord:

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
 
 import pandas as pd
 
-from toroidal import __version__
+from toroidal import __version__, jsonable
 from toroidal.studies.cases import CaseSpec, digest
 from toroidal.studies.spec import Study
 from toroidal.studies.store import CaseRecord, atomic_write_bytes, atomic_write_text
@@ -80,4 +79,4 @@ def study_provenance(study: Study, command: str | None) -> dict:
 
 def to_json(obj) -> str:
     """Indented, key-sorted JSON (non-JSON values as their str)."""
-    return json.dumps(obj, indent=1, sort_keys=True, default=str)
+    return jsonable.dumps(obj, indent=1, sort_keys=True)

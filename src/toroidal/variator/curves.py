@@ -49,11 +49,10 @@ OPTIMUM_XATOL = 1e-2
 
 
 def _plain(obj):
-    out = {}
-    for f in fields(obj):
-        value = getattr(obj, f.name)
-        out[f.name] = value.tolist() if isinstance(value, np.ndarray) else value
-    return out
+    """JSON-ready fields of a curve result (NaN as None; :func:`toroidal.jsonable.to_jsonable`)."""
+    from toroidal.jsonable import to_jsonable
+
+    return to_jsonable(obj)
 
 
 def _frame(obj):

@@ -134,7 +134,9 @@ class OperatingPoint(ResultDisplay):
 
     def to_dict(self) -> dict:
         """Plain-Python (JSON-ready) dictionary; arrays become nested lists."""
-        return _plain(self)
+        from toroidal.jsonable import to_jsonable
+
+        return to_jsonable(self)
 
     def to_dataframe(self):
         """One row per operating point (arrays flattened in C order), SI columns.
@@ -164,11 +166,3 @@ class OperatingPoint(ResultDisplay):
         return table
 
 
-def _plain(obj):
-    if isinstance(obj, (OperatingPoint, ContactResult)):
-        return {f.name: _plain(getattr(obj, f.name)) for f in fields(obj)}
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
