@@ -214,8 +214,8 @@ def test_dataframe(ftp75_result):
     assert {
         "time_s",
         "speed_mps",
-        "demand_torque_n_m",
-        "kers_torque_n_m",
+        "demand_torque_nm",
+        "kers_torque_nm",
         "flywheel_speed_rad_s",
         "variator_ratio",
         "mode",

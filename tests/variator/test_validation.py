@@ -125,7 +125,7 @@ def test_a_failed_solve_is_visible(monkeypatch):
 def test_results_convert_to_dataframes():
     op = solve_operating_point(DFTV, np.array([0.6, 1.4])[:, None], [0.03, 0.06, 0.09])
     df = op.to_dataframe()
-    assert len(df) == 6 and {"efficiency", "input_max_pressure", "roller_traction_coefficient"} <= set(df.columns)
+    assert len(df) == 6 and {"efficiency", "input_max_pressure_pa", "roller_traction_coefficient"} <= set(df.columns)
     np.testing.assert_array_equal(df["efficiency"].to_numpy(), op.efficiency.ravel())
     curve = traction_curve(DFTV, 1.0, points=5).to_dataframe()
     assert len(curve) == 5 and curve["geometric_ratio"].eq(1.0).all()

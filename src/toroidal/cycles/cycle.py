@@ -8,10 +8,12 @@ integral of speed, which is what the published cycle statistics use.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from toroidal.columns import columns
+from toroidal.columns import unit as _unit
 from toroidal.display import ResultDisplay
 from toroidal.errors import InputError, ValidityWarning, check_positive
 
@@ -108,9 +110,9 @@ class DriveCycle(ResultDisplay):
     """
 
     name: str
-    time: np.ndarray
-    speed: np.ndarray
-    grade: np.ndarray | None = None
+    time: np.ndarray = field(metadata=_unit("s"))
+    speed: np.ndarray = field(metadata=_unit("m/s"))
+    grade: np.ndarray | None = field(default=None, metadata=_unit("-"))
     source: str = ""
 
     def __post_init__(self):
@@ -200,7 +202,7 @@ class DriveCycle(ResultDisplay):
         """
         import pandas as pd
 
-        return pd.DataFrame({"time_s": self.time, "speed_mps": self.speed, "grade": self.grade})
+        return pd.DataFrame(columns(self))  # time_s, speed_mps, grade (toroidal.columns)
 
     # -- transformations (return new cycles) --------------------------------------------
     def resampled(self, time_step: float) -> DriveCycle:

@@ -6,10 +6,11 @@ The named default is the article's "typical city car" as proposed in docs/model.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from toroidal.columns import column_name, columns, unit
 from toroidal.cycles.cycle import DriveCycle
 from toroidal.driveline import road_load as kernels
 from toroidal.errors import check_choice, check_in_range, check_non_negative, check_positive
@@ -147,13 +148,13 @@ class RoadLoad:
     """
 
     cycle_name: str
-    time: np.ndarray
-    time_step: np.ndarray
-    mean_speed: np.ndarray
-    acceleration: np.ndarray
-    wheel_force: np.ndarray
-    propshaft_speed: np.ndarray
-    propshaft_torque: np.ndarray
+    time: np.ndarray = field(metadata=unit("s"))
+    time_step: np.ndarray = field(metadata=unit("s"))
+    mean_speed: np.ndarray = field(metadata=unit("m/s"))
+    acceleration: np.ndarray = field(metadata=unit("m/s^2"))
+    wheel_force: np.ndarray = field(metadata=unit("N"))
+    propshaft_speed: np.ndarray = field(metadata=unit("rad/s"))
+    propshaft_torque: np.ndarray = field(metadata=unit("N m"))
 
     @property
     def wheel_power(self) -> np.ndarray:
@@ -196,21 +197,13 @@ class RoadLoad:
         return float(np.sum(np.minimum(self.propshaft_power, 0.0) * self.time_step))
 
     def to_dataframe(self):
-        """Per-interval table; columns carry their units."""
+        """Per-interval table; columns carry their units (:mod:`toroidal.columns`)."""
         import pandas as pd
 
-        return pd.DataFrame(
-            {
-                "time_s": self.time,
-                "time_step_s": self.time_step,
-                "mean_speed_mps": self.mean_speed,
-                "acceleration_mps2": self.acceleration,
-                "wheel_force_n": self.wheel_force,
-                "wheel_power_w": self.wheel_power,
-                "propshaft_speed_rad_s": self.propshaft_speed,
-                "propshaft_torque_n_m": self.propshaft_torque,
-            }
-        )
+        table = columns(self)
+        items = list(table.items())
+        items.insert(5, (column_name("wheel_power", "W"), self.wheel_power))  # after wheel_force
+        return pd.DataFrame(dict(items))
 
 
 def compute_road_load(vehicle: Vehicle, cycle: DriveCycle) -> RoadLoad:

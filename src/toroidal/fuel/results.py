@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from toroidal.columns import columns, unit
 from toroidal.fuel.fuels import Fuel
 
 __all__ = ["ENGINE_STATES", "FuelAudit", "FuelComparison", "FuelHistory", "FuelResult"]
@@ -76,42 +77,28 @@ class FuelHistory:
     clutch_slip_power : ndarray [W]
     """
 
-    time: np.ndarray
-    time_step: np.ndarray
-    speed: np.ndarray
-    propshaft_speed: np.ndarray
-    demand_torque: np.ndarray
-    kers_torque: np.ndarray
+    time: np.ndarray = field(metadata=unit("s"))
+    time_step: np.ndarray = field(metadata=unit("s"))
+    speed: np.ndarray = field(metadata=unit("m/s"))
+    propshaft_speed: np.ndarray = field(metadata=unit("rad/s"))
+    demand_torque: np.ndarray = field(metadata=unit("N m"))
+    kers_torque: np.ndarray = field(metadata=unit("N m"))
     engine_state: np.ndarray
     gear: np.ndarray
-    engine_speed: np.ndarray
-    engine_torque: np.ndarray
-    engine_power: np.ndarray
-    fuel_power: np.ndarray
-    clutch_slip_power: np.ndarray
+    engine_speed: np.ndarray = field(metadata=unit("rad/s"))
+    engine_torque: np.ndarray = field(metadata=unit("N m"))
+    engine_power: np.ndarray = field(metadata=unit("W"))
+    fuel_power: np.ndarray = field(metadata=unit("W"))
+    clutch_slip_power: np.ndarray = field(metadata=unit("W"))
 
     def to_dataframe(self):
-        """A :class:`pandas.DataFrame`; the column names carry the units."""
+        """A :class:`pandas.DataFrame`; the column names carry the units (:mod:`toroidal.columns`)."""
         import pandas as pd
 
-        return pd.DataFrame(
-            {
-                "time_s": self.time,
-                "time_step_s": self.time_step,
-                "speed_mps": self.speed,
-                "propshaft_speed_rad_s": self.propshaft_speed,
-                "demand_torque_n_m": self.demand_torque,
-                "kers_torque_n_m": self.kers_torque,
-                "engine_state": pd.Categorical(np.asarray(ENGINE_STATES, dtype=object)[self.engine_state],
-                                               categories=list(ENGINE_STATES)),
-                "gear": self.gear,
-                "engine_speed_rad_s": self.engine_speed,
-                "engine_torque_n_m": self.engine_torque,
-                "engine_power_w": self.engine_power,
-                "fuel_power_w": self.fuel_power,
-                "clutch_slip_power_w": self.clutch_slip_power,
-            }
-        )
+        table = columns(self)
+        table["engine_state"] = pd.Categorical(np.asarray(ENGINE_STATES, dtype=object)[self.engine_state],
+                                               categories=list(ENGINE_STATES))
+        return pd.DataFrame(table)
 
 
 @dataclass(frozen=True, eq=False)

@@ -145,22 +145,21 @@ class KersHistory(ResultDisplay):
         return np.asarray(MODE_NAMES, dtype=object)[self.mode]
 
     def to_dataframe(self):
-        """A :class:`pandas.DataFrame`; the column names carry the units."""
+        """A :class:`pandas.DataFrame`; the column names carry the units (:mod:`toroidal.columns`).
+
+        ``time_s``, ``speed_mps``, ``propshaft_speed_rad_s``, ``demand_torque_nm``,
+        ``kers_torque_nm``, ``flywheel_speed_rad_s``, ``variator_ratio``, ``mode`` (categorical
+        names) and ``variator_efficiency`` (when recorded).
+        """
         import pandas as pd
 
-        return pd.DataFrame(
-            {
-                "time_s": self.time,
-                "speed_mps": self.speed,
-                "propshaft_speed_rad_s": self.propshaft_speed,
-                "demand_torque_n_m": self.demand_torque,
-                "kers_torque_n_m": self.kers_torque,
-                "flywheel_speed_rad_s": self.flywheel_speed,
-                "variator_ratio": self.variator_ratio,
-                "mode": pd.Categorical(self.mode_name, categories=list(MODE_NAMES)),
-                **({} if self.variator_efficiency is None else {"variator_efficiency": self.variator_efficiency}),
-            }
-        )
+        from toroidal.columns import columns
+
+        units = {"time": "s", "speed": "m/s", "propshaft_speed": "rad/s", "demand_torque": "N m",
+                 "kers_torque": "N m", "flywheel_speed": "rad/s", "variator_ratio": "-", "variator_efficiency": "-"}
+        table = columns(self, units=units)
+        table["mode"] = pd.Categorical(self.mode_name, categories=list(MODE_NAMES))
+        return pd.DataFrame(table)
 
 
 @dataclass(frozen=True, eq=False, repr=False)

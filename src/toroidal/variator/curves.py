@@ -9,11 +9,12 @@ force is assumed tuned so that the variator always runs at that optimum, [A] §5
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import elementwise
 
+from toroidal.columns import columns, unit
 from toroidal.display import ResultDisplay
 from toroidal.errors import InputError, check_finite
 from toroidal.variator.components import Variator
@@ -56,16 +57,12 @@ def _plain(obj):
 
 
 def _frame(obj):
-    """The array fields of a curve result as DataFrame columns (scalars repeated)."""
+    """The array fields of a curve result as DataFrame columns, then the scalars repeated
+    (names with units: :mod:`toroidal.columns`; these curves are dimensionless)."""
     import pandas as pd
 
-    data = {f.name: getattr(obj, f.name) for f in fields(obj)}
-    arrays = {k: v for k, v in data.items() if isinstance(v, np.ndarray)}
-    table = pd.DataFrame(arrays)
-    for k, v in data.items():
-        if k not in arrays:
-            table[k] = v
-    return table
+    arrays = columns(obj)
+    return pd.DataFrame({**arrays, **{k: v for k, v in columns(obj, include_scalars=True).items() if k not in arrays}})
 
 
 @dataclass(frozen=True, repr=False)
@@ -83,9 +80,9 @@ class Saturation(ResultDisplay):
         True where a downstream contact (roller–roller or output) saturates first.
     """
 
-    geometric_ratio: np.ndarray
-    input_torque_coefficient: np.ndarray
-    output_torque_coefficient: np.ndarray
+    geometric_ratio: np.ndarray = field(metadata=unit("-"))
+    input_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    output_torque_coefficient: np.ndarray = field(metadata=unit("-"))
     limited_by_output: np.ndarray
 
     def to_dict(self) -> dict:
@@ -117,13 +114,13 @@ class TractionCurve(ResultDisplay):
     """
 
     variator: str
-    geometric_ratio: float
-    input_torque_coefficient: np.ndarray
-    output_torque_coefficient: np.ndarray
-    creep_total: np.ndarray
-    efficiency: np.ndarray
-    saturation_input_torque_coefficient: float
-    saturation_output_torque_coefficient: float
+    geometric_ratio: float = field(metadata=unit("-"))
+    input_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    output_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    creep_total: np.ndarray = field(metadata=unit("-"))
+    efficiency: np.ndarray = field(metadata=unit("-"))
+    saturation_input_torque_coefficient: float = field(metadata=unit("-"))
+    saturation_output_torque_coefficient: float = field(metadata=unit("-"))
     reverse: bool
     converged: np.ndarray
     status: np.ndarray
@@ -195,10 +192,10 @@ class OptimalEfficiencyCurve(ResultDisplay):
     """
 
     variator: str
-    geometric_ratio: np.ndarray
-    efficiency: np.ndarray
-    input_torque_coefficient: np.ndarray
-    speed_ratio: np.ndarray
+    geometric_ratio: np.ndarray = field(metadata=unit("-"))
+    efficiency: np.ndarray = field(metadata=unit("-"))
+    input_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    speed_ratio: np.ndarray = field(metadata=unit("-"))
     reverse: bool
     converged: np.ndarray
     status: np.ndarray

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from toroidal.columns import columns, unit
 from toroidal.display import ResultDisplay
 
 __all__ = ["ContactResult", "OperatingPoint"]
@@ -37,14 +38,14 @@ class ContactResult(ResultDisplay):
         :math:`\\iint\\tau\\cdot\\Delta v\\,dA` of this one contact. [W]
     """
 
-    semi_axis_rolling: np.ndarray
-    semi_axis_transverse: np.ndarray
-    max_pressure: np.ndarray
-    film_thickness: np.ndarray
-    traction_coefficient: np.ndarray
-    spin_moment_coefficient: np.ndarray | None
-    lateral_force_coefficient: np.ndarray | None
-    dissipation: np.ndarray
+    semi_axis_rolling: np.ndarray = field(metadata=unit("m"))
+    semi_axis_transverse: np.ndarray = field(metadata=unit("m"))
+    max_pressure: np.ndarray = field(metadata=unit("Pa"))
+    film_thickness: np.ndarray = field(metadata=unit("m"))
+    traction_coefficient: np.ndarray = field(metadata=unit("-"))
+    spin_moment_coefficient: np.ndarray | None = field(metadata=unit("-"))
+    lateral_force_coefficient: np.ndarray | None = field(metadata=unit("-"))
+    dissipation: np.ndarray = field(metadata=unit("W"))
 
 
 @dataclass(frozen=True, repr=False)
@@ -99,30 +100,30 @@ class OperatingPoint(ResultDisplay):
     """
 
     variator: str
-    geometric_ratio: np.ndarray
-    tilt_angle: np.ndarray
-    input_torque_coefficient: np.ndarray
-    output_torque_coefficient: np.ndarray
-    efficiency: np.ndarray
-    speed_ratio: np.ndarray
-    creep_in: np.ndarray
-    creep_out: np.ndarray
-    creep_total: np.ndarray
-    roller_slip: np.ndarray
-    spin_in: np.ndarray
-    spin_out: np.ndarray
+    geometric_ratio: np.ndarray = field(metadata=unit("-"))
+    tilt_angle: np.ndarray = field(metadata=unit("rad"))
+    input_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    output_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    efficiency: np.ndarray = field(metadata=unit("-"))
+    speed_ratio: np.ndarray = field(metadata=unit("-"))
+    creep_in: np.ndarray = field(metadata=unit("-"))
+    creep_out: np.ndarray = field(metadata=unit("-"))
+    creep_total: np.ndarray = field(metadata=unit("-"))
+    roller_slip: np.ndarray = field(metadata=unit("-"))
+    spin_in: np.ndarray = field(metadata=unit("-"))
+    spin_out: np.ndarray = field(metadata=unit("-"))
     input_contact: ContactResult
     output_contact: ContactResult
     roller_contact: ContactResult | None
-    bearing_loss: np.ndarray
-    input_power: np.ndarray
-    power_balance_error: np.ndarray
+    bearing_loss: np.ndarray = field(metadata=unit("W"))
+    input_power: np.ndarray = field(metadata=unit("W"))
+    power_balance_error: np.ndarray = field(metadata=unit("-"))
     converged: np.ndarray
     gross_slip: np.ndarray
     status: np.ndarray
     reverse: bool
-    normal_load: float
-    input_speed: float
+    normal_load: float = field(metadata=unit("N"))
+    input_speed: float = field(metadata=unit("rad/s"))
     warnings: tuple[str, ...] = ()
 
     @property
@@ -141,7 +142,9 @@ class OperatingPoint(ResultDisplay):
     def to_dataframe(self):
         """One row per operating point (arrays flattened in C order), SI columns.
 
-        Contact quantities are prefixed ``input_``, ``output_`` and ``roller_`` (DFTV).
+        Column names carry the units (:mod:`toroidal.columns`: ``tilt_angle_rad``,
+        ``bearing_loss_w``); contact quantities are prefixed ``input_``, ``output_`` and
+        ``roller_`` (DFTV): ``input_max_pressure_pa``.
 
         Returns
         -------
@@ -149,20 +152,13 @@ class OperatingPoint(ResultDisplay):
         """
         import pandas as pd
 
-        columns = {}
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, ContactResult):
-                prefix = {"input_contact": "input_", "output_contact": "output_", "roller_contact": "roller_"}[f.name]
-                for g in fields(value):
-                    part = getattr(value, g.name)
-                    if part is not None:
-                        columns[prefix + g.name] = part
-            elif isinstance(value, np.ndarray):
-                columns[f.name] = value
+        table = columns(self)
+        for name, prefix in (("input_contact", "input_"), ("output_contact", "output_"), ("roller_contact", "roller_")):
+            if getattr(self, name) is not None:
+                table.update(columns(getattr(self, name), prefix=prefix))
         shape = np.shape(self.geometric_ratio)
-        table = pd.DataFrame({k: np.broadcast_to(v, shape).ravel() for k, v in columns.items()})
-        table.insert(0, "variator", self.variator)
-        return table
+        frame = pd.DataFrame({k: np.broadcast_to(v, shape).ravel() for k, v in table.items()})
+        frame.insert(0, "variator", self.variator)
+        return frame
 
 
