@@ -75,14 +75,10 @@ def read_cycle_csv(
     FileNotFoundError
         No such file.
     """
+    from toroidal.io.schema import read_text
+
     path = Path(path)
-    raw = path.read_bytes()
-    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
-        raise InputError(str(path), "UTF-16 text", "a UTF-8 text CSV file (save it as UTF-8)")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(str(path), f"{len(raw)} bytes of binary or non-UTF-8 data", "a UTF-8 text CSV file") from None
+    text = read_text(path, "CSV")
     return parse_cycle_csv(text, name=name or path.stem, origin=str(path), time_step=time_step)
 
 

@@ -13,9 +13,9 @@ import numpy as np
 from toroidal.columns import column_name, columns, unit
 from toroidal.cycles.cycle import DriveCycle
 from toroidal.driveline import road_load as kernels
-from toroidal.errors import check_choice, check_in_range, check_non_negative, check_positive
+from toroidal.errors import check_in_range, check_non_negative, check_positive
 
-__all__ = ["CITY_CAR", "VEHICLES", "RoadLoad", "Vehicle", "compute_road_load", "get_vehicle"]
+__all__ = ["CITY_CAR", "RoadLoad", "Vehicle", "compute_road_load"]
 
 
 @dataclass(frozen=True)
@@ -114,15 +114,6 @@ CITY_CAR = Vehicle(
         "final drive 4.0 with efficiency 0.97 (final drive + differential); air 1.20 kg/m^3; g 9.81 m/s^2."
     ),
 )
-
-#: Named vehicles.
-VEHICLES: dict[str, Vehicle] = {CITY_CAR.name: CITY_CAR}
-
-
-def get_vehicle(name: str) -> Vehicle:
-    """A named vehicle (see :data:`VEHICLES`)."""
-    return VEHICLES[check_choice("vehicle", name, VEHICLES)]
-
 
 @dataclass(frozen=True, eq=False)
 class RoadLoad:

@@ -55,6 +55,7 @@ from toroidal.io.schema import (
     Table,
     check_value,
     file_errors,
+    read_text,
     read_toml,
     renamed_error,
     validate,
@@ -266,7 +267,7 @@ def load_engine(path: str | os.PathLike):
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix == ".csv":
-        return parse_engine_csv(path.read_text(encoding="utf-8"), origin=str(path), name=path.stem)
+        return parse_engine_csv(read_text(path, "CSV"), origin=str(path), name=path.stem)
     if suffix != ".toml":
         raise InputError("--engine", str(path), "a .toml or .csv engine file")
     data = read_toml(path)

@@ -41,6 +41,7 @@ __all__ = [
     "defaults",
     "file_errors",
     "join",
+    "read_text",
     "read_toml",
     "renamed_error",
     "validate",
@@ -362,6 +363,25 @@ def build(cls: Callable, spec: Table, data: Any, where: str | None = None, *, re
         raise renamed_error(exc, spec, where, data if isinstance(data, dict) else None) from None
 
 
+def read_text(path: str | Path, kind: str) -> str:
+    """The text of an input file of ``kind`` (``"TOML"``, ``"CSV"``), which must be UTF-8.
+
+    Raises
+    ------
+    OSError
+        The file cannot be read.
+    InputError
+        UTF-16 text, or binary or other non-UTF-8 data (naming the file).
+    """
+    raw = Path(path).read_bytes()
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise InputError(str(path), "UTF-16 text", f"a UTF-8 text {kind} file (save it as UTF-8)")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(str(path), f"{len(raw)} bytes of binary or non-UTF-8 data", f"a UTF-8 text {kind} file") from None
+
+
 def read_toml(path: str | Path) -> dict:
     """Parse a TOML file; every fault names the file.
 
@@ -374,13 +394,7 @@ def read_toml(path: str | Path) -> dict:
     tomllib.TOMLDecodeError
         The text is not TOML (the message starts with the file name).
     """
-    raw = Path(path).read_bytes()
-    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
-        raise InputError(str(path), "UTF-16 text", "a UTF-8 text file (save it as UTF-8)")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(str(path), f"{len(raw)} bytes of binary or non-UTF-8 data", "a UTF-8 text file (TOML)") from None
+    text = read_text(path, "TOML")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -16,7 +16,7 @@ from typing import Any
 
 from toroidal.errors import InputError
 
-__all__ = ["get_key", "get_path", "split_path", "with_key", "with_path"]
+__all__ = ["get_path", "split_path", "with_key", "with_path"]
 
 
 def split_path(path: str) -> list[str]:
@@ -49,16 +49,6 @@ def with_path(obj: Any, path: str, value: Any) -> Any:
         raise InputError("path", path, f"a field path; {head!r} is not a field of {type(obj).__name__}")
     new = with_path(getattr(obj, head), ".".join(rest), value) if rest else value
     return dataclasses.replace(obj, **{head: new})
-
-
-def get_key(document: dict, path: str, default: Any = None) -> Any:
-    """Value at a dotted ``path`` of nested dicts, or ``default``."""
-    node: Any = document
-    for part in split_path(path):
-        if not isinstance(node, dict) or part not in node:
-            return default
-        node = node[part]
-    return node
 
 
 def with_key(document: dict, path: str, value: Any) -> dict:

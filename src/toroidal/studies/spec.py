@@ -391,10 +391,10 @@ def study_from_dict(data: dict, *, name: str = "study") -> Study:
     if "variator.ratio_spread" in paths and ({"variator.ratio_min", "variator.ratio_max"} & set(paths)):
         raise InputError("parameter", paths, "either variator.ratio_spread or variator.ratio_min/ratio_max")
     variator_table = base["variator"]
-    required = [f"variator.{k}" for k in config.REQUIRED_WITHOUT_BASE]
+    required = config.REQUIRED_WITHOUT_BASE
     varies_variator = [p for p in paths if p.startswith("variator.")]
     if ("base" not in variator_table and "variator.base" not in paths and (variator_table or varies_variator)
-            and not all(get_nested(variator_table, r.split(".", 1)[1]) is not None for r in required)):
+            and not all(variator_table.get(k) is not None for k in required)):
         raise InputError("variator.base", None, "a base variator (shtv, sftv or dftv) when the study sets or varies "
                          "variator keys without a complete [variator] table")
     has_lhs = any(p.kind == "lhs" for p in params)
@@ -445,14 +445,3 @@ def load_study(path: str | Path) -> Study:
     data = config.read_toml(path)
     with config.file_errors(path):
         return study_from_dict(data, name=path.stem)
-
-
-def get_nested(table: dict, dotted: str):
-    """Value at a dotted key of nested dicts, or None."""
-    node: Any = table
-    for part in dotted.split("."):
-        if not isinstance(node, dict) or part not in node:
-            return None
-        node = node[part]
-    return node
-

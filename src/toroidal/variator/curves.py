@@ -65,8 +65,20 @@ def _frame(obj):
     return pd.DataFrame({**arrays, **{k: v for k, v in columns(obj, include_scalars=True).items() if k not in arrays}})
 
 
+class _CurveResult(ResultDisplay):
+    """A curve result: JSON-ready dict and DataFrame of its fields."""
+
+    def to_dict(self) -> dict:
+        """JSON-ready fields (arrays as lists, NaN as None)."""
+        return _plain(self)
+
+    def to_dataframe(self):
+        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
+        return _frame(self)
+
+
 @dataclass(frozen=True, repr=False)
-class Saturation(ResultDisplay):
+class Saturation(_CurveResult):
     """Largest transmissible torque of a variator at given ratios.
 
     Attributes
@@ -85,16 +97,9 @@ class Saturation(ResultDisplay):
     output_torque_coefficient: np.ndarray = field(metadata=unit("-"))
     limited_by_output: np.ndarray
 
-    def to_dict(self) -> dict:
-        return _plain(self)
-
-    def to_dataframe(self):
-        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
-        return _frame(self)
-
 
 @dataclass(frozen=True, repr=False)
-class TractionCurve(ResultDisplay):
+class TractionCurve(_CurveResult):
     """Traction and efficiency curves of a variator at one geometric ratio (Figs. 4-5 of [A]).
 
     Attributes
@@ -124,13 +129,6 @@ class TractionCurve(ResultDisplay):
     reverse: bool
     converged: np.ndarray
     status: np.ndarray
-
-    def to_dict(self) -> dict:
-        return _plain(self)
-
-    def to_dataframe(self):
-        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
-        return _frame(self)
 
     @property
     def max_efficiency(self) -> float:
@@ -168,7 +166,7 @@ class TractionCurve(ResultDisplay):
 
 
 @dataclass(frozen=True, repr=False)
-class OptimalEfficiencyCurve(ResultDisplay):
+class OptimalEfficiencyCurve(_CurveResult):
     """Efficiency at the optimal input torque coefficient vs geometric ratio (Fig. 6 of [A]).
 
     Attributes
@@ -199,13 +197,6 @@ class OptimalEfficiencyCurve(ResultDisplay):
     reverse: bool
     converged: np.ndarray
     status: np.ndarray
-
-    def to_dict(self) -> dict:
-        return _plain(self)
-
-    def to_dataframe(self):
-        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
-        return _frame(self)
 
 
 def _kw(normal_load, input_speed, reverse, options):

@@ -18,7 +18,6 @@ import numpy as np
 
 __all__ = [
     "contact_radius",
-    "disc_rolling_curvature",
     "geometric_ratio",
     "input_spin_coefficient",
     "output_spin_coefficient",
@@ -68,19 +67,6 @@ def geometric_ratio(tilt_angle, half_cone_angle, aspect_ratio):
     tilt_angle = np.asarray(tilt_angle, dtype=float)
     c = 1.0 + aspect_ratio
     return (c - np.cos(half_cone_angle + tilt_angle)) / (c - np.cos(half_cone_angle - tilt_angle))
-
-
-def disc_rolling_curvature(contact_angle, contact_radius_):
-    r"""Disc curvature in the rolling direction, :math:`1/r_{11} = \cos\psi_1 / r_1` (signed, convex > 0).
-
-    Curvature rather than radius, since :math:`r_{11}\to\infty` at :math:`\cos\psi = 0`.
-
-    Returns
-    -------
-    ndarray
-        [1/m]
-    """
-    return np.cos(contact_angle) / contact_radius_
 
 
 def tilt_angle_for_ratio(ratio, half_cone_angle, aspect_ratio):
