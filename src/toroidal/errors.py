@@ -19,8 +19,10 @@ __all__ = [
     "check_choice",
     "check_finite",
     "check_in_range",
+    "check_increasing",
     "check_non_negative",
     "check_positive",
+    "check_vector",
 ]
 
 
@@ -115,6 +117,28 @@ def check_in_range(
         hi = ")" if high_open else "]"
         raise InputError(field, _shown(value, arr, bad), f"a number in {lo}{_fmt(low)}, {_fmt(high)}{hi}")
     return arr
+
+
+def check_vector(field: str, value: Any) -> np.ndarray:
+    """Return ``value`` as a read-only 1-D float array of at least two finite numbers; raise otherwise."""
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, value, "a 1-D sequence of numbers") from None
+    if arr.ndim != 1 or arr.size < 2:
+        raise InputError(field, value, "a 1-D sequence of at least two numbers")
+    if not np.isfinite(arr).all():
+        raise InputError(field, arr.tolist(), "finite numbers")
+    arr.setflags(write=False)
+    return arr
+
+
+def check_increasing(field: str, arr: np.ndarray) -> None:
+    """Raise unless the 1-D ``arr`` is strictly increasing (naming the first offending element)."""
+    steps = np.diff(arr)
+    if (steps <= 0).any():
+        i = int(np.argmax(steps <= 0)) + 1
+        raise InputError(f"{field}[{i}]", float(arr[i]), f"a value > {arr[i - 1]:g} (the axis must be strictly increasing)")
 
 
 def check_broadcast(**arrays) -> list[np.ndarray]:

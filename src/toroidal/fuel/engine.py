@@ -43,8 +43,10 @@ from toroidal.errors import (
     InputError,
     ValidityWarning,
     check_in_range,
+    check_increasing,
     check_non_negative,
     check_positive,
+    check_vector,
 )
 from toroidal.fuel.fuels import GASOLINE, Fuel
 
@@ -67,28 +69,6 @@ RAD_S_PER_RPM = math.pi / 30.0
 FASTSIM_SI_POWER_FRACTION = (0.0, 0.005, 0.015, 0.04, 0.06, 0.10, 0.14, 0.20, 0.40, 0.60, 0.80, 1.00)
 #: Brake efficiency at those fractions (same source). [-]
 FASTSIM_SI_EFFICIENCY = (0.10, 0.12, 0.16, 0.22, 0.28, 0.33, 0.35, 0.36, 0.35, 0.34, 0.32, 0.30)
-
-
-def _vector(values, field_name: str) -> np.ndarray:
-    try:
-        arr = np.array(values, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(field_name, values, "a 1-D sequence of numbers") from None
-    if arr.ndim != 1 or arr.size < 2:
-        raise InputError(field_name, values, "a 1-D sequence of at least two numbers")
-    if not np.isfinite(arr).all():
-        raise InputError(field_name, arr.tolist(), "finite numbers")
-    arr.setflags(write=False)
-    return arr
-
-
-def _strictly_increasing(arr: np.ndarray, field_name: str) -> None:
-    steps = np.diff(arr)
-    if (steps <= 0).any():
-        i = int(np.argmax(steps <= 0)) + 1
-        raise InputError(
-            f"{field_name}[{i}]", float(arr[i]), f"a value > {arr[i - 1]:g} (the axis must be strictly increasing)"
-        )
 
 
 @runtime_checkable
@@ -143,10 +123,10 @@ class FullLoadCurve:
     torque: np.ndarray
 
     def __post_init__(self):
-        speed = _vector(self.speed, "full_load speed")
-        torque = _vector(self.torque, "full_load torque")
+        speed = check_vector("full_load speed", self.speed)
+        torque = check_vector("full_load torque", self.torque)
         check_positive("full_load speed", speed)
-        _strictly_increasing(speed, "full_load speed")
+        check_increasing("full_load speed", speed)
         if torque.shape != speed.shape:
             raise InputError("full_load torque", f"{torque.size} values", f"one torque per speed ({speed.size})")
         if (torque <= 0).any():
@@ -216,9 +196,9 @@ class PowerFractionEngine:
 
     def __post_init__(self):
         check_positive("rated_power", self.rated_power)
-        frac = _vector(self.power_fraction, "power_fraction")
-        eff = _vector(self.efficiency_curve, "efficiency_curve")
-        _strictly_increasing(frac, "power_fraction")
+        frac = check_vector("power_fraction", self.power_fraction)
+        eff = check_vector("efficiency_curve", self.efficiency_curve)
+        check_increasing("power_fraction", frac)
         if frac[0] != 0.0 or frac[-1] != 1.0:
             raise InputError("power_fraction", frac.tolist(), "fractions from exactly 0 to exactly 1")
         if eff.shape != frac.shape:
@@ -256,16 +236,10 @@ class PowerFractionEngine:
         return np.full(np.shape(speed), float(self.rated_power))
 
     def to_dict(self) -> dict:
-        return {
-            "form": "power_fraction",
-            "name": self.name,
-            "rated_power_w": float(self.rated_power),
-            "power_fraction": self.power_fraction.tolist(),
-            "efficiency": self.efficiency_curve.tolist(),
-            "idle_fuel_power_w": float(self.idle_fuel_power),
-            "fuel": self.fuel.to_dict(),
-            "source": self.source,
-        }
+        """JSON record, units in the keys (:func:`toroidal.fuel.engine_file.engine_record`)."""
+        from toroidal.fuel.engine_file import engine_record
+
+        return engine_record(self)
 
 
 # -- 2. BSFC map ------------------------------------------------------------------------
@@ -324,11 +298,11 @@ class BsfcMapEngine:
     source: str = ""
 
     def __post_init__(self):
-        speed = _vector(self.speed, "map speed")
-        torque = _vector(self.torque, "map torque")
+        speed = check_vector("map speed", self.speed)
+        torque = check_vector("map torque", self.torque)
         check_positive("map speed", speed)
-        _strictly_increasing(speed, "map speed")
-        _strictly_increasing(torque, "map torque")
+        check_increasing("map speed", speed)
+        check_increasing("map torque", torque)
         if torque[0] < 0:
             raise InputError("map torque[0]", float(torque[0]), "a torque >= 0 N m (the map covers firing only)")
         try:
@@ -406,19 +380,10 @@ class BsfcMapEngine:
         return self.full_load(s) * s
 
     def to_dict(self) -> dict:
-        return {
-            "form": "bsfc_map",
-            "name": self.name,
-            "speed_rpm": np.round(self.speed / RAD_S_PER_RPM, 9).tolist(),
-            "torque_n_m": self.torque.tolist(),
-            "fuel_rate_g_per_s": (self.fuel_rate * 1e3).tolist(),
-            "full_load": self.full_load.to_dict(),
-            "idle_speed_rpm": self.idle_speed / RAD_S_PER_RPM,
-            "idle_fuel_rate_g_per_s": self.idle_fuel_rate * 1e3,
-            "displacement_l": None if math.isnan(self.displacement) else self.displacement * 1e3,
-            "fuel": self.fuel.to_dict(),
-            "source": self.source,
-        }
+        """JSON record, units in the keys (:func:`toroidal.fuel.engine_file.engine_record`)."""
+        from toroidal.fuel.engine_file import engine_record
+
+        return engine_record(self)
 
 
 # -- 3. Willans line --------------------------------------------------------------------
@@ -530,16 +495,7 @@ class WillansEngine:
         return self.full_load(s) * s
 
     def to_dict(self) -> dict:
-        return {
-            "form": "willans",
-            "name": self.name,
-            "displacement_l": self.displacement * 1e3,
-            "willans_efficiency": self.willans_efficiency,
-            "friction_mep_pa": list(self.friction_mep),
-            "pumping_mep_pa": self.pumping_mep,
-            "full_load": self.full_load.to_dict(),
-            "idle_speed_rpm": self.idle_speed / RAD_S_PER_RPM,
-            "idle_fuel_power_w": self.idle_fuel_power,
-            "fuel": self.fuel.to_dict(),
-            "source": self.source,
-        }
+        """JSON record, units in the keys (:func:`toroidal.fuel.engine_file.engine_record`)."""
+        from toroidal.fuel.engine_file import engine_record
+
+        return engine_record(self)
