@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -146,22 +145,21 @@ class KersHistory(ResultDisplay):
         return np.asarray(MODE_NAMES, dtype=object)[self.mode]
 
     def to_dataframe(self):
-        """A :class:`pandas.DataFrame`; the column names carry the units."""
+        """A :class:`pandas.DataFrame`; the column names carry the units (:mod:`toroidal.columns`).
+
+        ``time_s``, ``speed_mps``, ``propshaft_speed_rad_s``, ``demand_torque_nm``,
+        ``kers_torque_nm``, ``flywheel_speed_rad_s``, ``variator_ratio``, ``mode`` (categorical
+        names) and ``variator_efficiency`` (when recorded).
+        """
         import pandas as pd
 
-        return pd.DataFrame(
-            {
-                "time_s": self.time,
-                "speed_mps": self.speed,
-                "propshaft_speed_rad_s": self.propshaft_speed,
-                "demand_torque_n_m": self.demand_torque,
-                "kers_torque_n_m": self.kers_torque,
-                "flywheel_speed_rad_s": self.flywheel_speed,
-                "variator_ratio": self.variator_ratio,
-                "mode": pd.Categorical(self.mode_name, categories=list(MODE_NAMES)),
-                **({} if self.variator_efficiency is None else {"variator_efficiency": self.variator_efficiency}),
-            }
-        )
+        from toroidal.columns import columns
+
+        units = {"time": "s", "speed": "m/s", "propshaft_speed": "rad/s", "demand_torque": "N m",
+                 "kers_torque": "N m", "flywheel_speed": "rad/s", "variator_ratio": "-", "variator_efficiency": "-"}
+        table = columns(self, units=units)
+        table["mode"] = pd.Categorical(self.mode_name, categories=list(MODE_NAMES))
+        return pd.DataFrame(table)
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -221,23 +219,21 @@ class KersResult(ResultDisplay):
 
     def summary(self) -> dict:
         """JSON-ready summary (NaN becomes ``None``)."""
+        from toroidal.jsonable import to_jsonable
 
-        def clean(x):
-            return None if isinstance(x, float) and not math.isfinite(x) else x
-
-        return {
+        return to_jsonable({
             "variator": self.variator,
             "cycle": self.cycle,
             "vehicle": self.vehicle,
             "strategy": self.strategy,
             "law": self.law,
-            "kers_boost": clean(self.kers_boost),
-            "round_trip_efficiency": clean(self.round_trip_efficiency),
+            "kers_boost": self.kers_boost,
+            "round_trip_efficiency": self.round_trip_efficiency,
             "final_multiplier_ratio": self.final_multiplier_ratio,
             "energy_audit_relative_error": self.energy_audit_relative_error,
-            "energies_j": {k: clean(v) for k, v in self.energies.as_dict().items()},
+            "energies_j": self.energies.as_dict(),
             "periods": self.periods,
             "converged": self.converged,
             "initial_flywheel_speed_rad_s": self.initial_flywheel_speed,
             "final_flywheel_speed_rad_s": self.final_flywheel_speed,
-        }
+        })

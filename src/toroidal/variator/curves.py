@@ -9,11 +9,12 @@ force is assumed tuned so that the variator always runs at that optimum, [A] §5
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import elementwise
 
+from toroidal.columns import columns, unit
 from toroidal.display import ResultDisplay
 from toroidal.errors import InputError, check_finite
 from toroidal.variator.components import Variator
@@ -49,28 +50,35 @@ OPTIMUM_XATOL = 1e-2
 
 
 def _plain(obj):
-    out = {}
-    for f in fields(obj):
-        value = getattr(obj, f.name)
-        out[f.name] = value.tolist() if isinstance(value, np.ndarray) else value
-    return out
+    """JSON-ready fields of a curve result (NaN as None; :func:`toroidal.jsonable.to_jsonable`)."""
+    from toroidal.jsonable import to_jsonable
+
+    return to_jsonable(obj)
 
 
 def _frame(obj):
-    """The array fields of a curve result as DataFrame columns (scalars repeated)."""
+    """The array fields of a curve result as DataFrame columns, then the scalars repeated
+    (names with units: :mod:`toroidal.columns`; these curves are dimensionless)."""
     import pandas as pd
 
-    data = {f.name: getattr(obj, f.name) for f in fields(obj)}
-    arrays = {k: v for k, v in data.items() if isinstance(v, np.ndarray)}
-    table = pd.DataFrame(arrays)
-    for k, v in data.items():
-        if k not in arrays:
-            table[k] = v
-    return table
+    arrays = columns(obj)
+    return pd.DataFrame({**arrays, **{k: v for k, v in columns(obj, include_scalars=True).items() if k not in arrays}})
+
+
+class _CurveResult(ResultDisplay):
+    """A curve result: JSON-ready dict and DataFrame of its fields."""
+
+    def to_dict(self) -> dict:
+        """JSON-ready fields (arrays as lists, NaN as None)."""
+        return _plain(self)
+
+    def to_dataframe(self):
+        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
+        return _frame(self)
 
 
 @dataclass(frozen=True, repr=False)
-class Saturation(ResultDisplay):
+class Saturation(_CurveResult):
     """Largest transmissible torque of a variator at given ratios.
 
     Attributes
@@ -84,21 +92,14 @@ class Saturation(ResultDisplay):
         True where a downstream contact (roller–roller or output) saturates first.
     """
 
-    geometric_ratio: np.ndarray
-    input_torque_coefficient: np.ndarray
-    output_torque_coefficient: np.ndarray
+    geometric_ratio: np.ndarray = field(metadata=unit("-"))
+    input_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    output_torque_coefficient: np.ndarray = field(metadata=unit("-"))
     limited_by_output: np.ndarray
-
-    def to_dict(self) -> dict:
-        return _plain(self)
-
-    def to_dataframe(self):
-        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
-        return _frame(self)
 
 
 @dataclass(frozen=True, repr=False)
-class TractionCurve(ResultDisplay):
+class TractionCurve(_CurveResult):
     """Traction and efficiency curves of a variator at one geometric ratio (Figs. 4-5 of [A]).
 
     Attributes
@@ -118,23 +119,16 @@ class TractionCurve(ResultDisplay):
     """
 
     variator: str
-    geometric_ratio: float
-    input_torque_coefficient: np.ndarray
-    output_torque_coefficient: np.ndarray
-    creep_total: np.ndarray
-    efficiency: np.ndarray
-    saturation_input_torque_coefficient: float
-    saturation_output_torque_coefficient: float
+    geometric_ratio: float = field(metadata=unit("-"))
+    input_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    output_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    creep_total: np.ndarray = field(metadata=unit("-"))
+    efficiency: np.ndarray = field(metadata=unit("-"))
+    saturation_input_torque_coefficient: float = field(metadata=unit("-"))
+    saturation_output_torque_coefficient: float = field(metadata=unit("-"))
     reverse: bool
     converged: np.ndarray
     status: np.ndarray
-
-    def to_dict(self) -> dict:
-        return _plain(self)
-
-    def to_dataframe(self):
-        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
-        return _frame(self)
 
     @property
     def max_efficiency(self) -> float:
@@ -172,7 +166,7 @@ class TractionCurve(ResultDisplay):
 
 
 @dataclass(frozen=True, repr=False)
-class OptimalEfficiencyCurve(ResultDisplay):
+class OptimalEfficiencyCurve(_CurveResult):
     """Efficiency at the optimal input torque coefficient vs geometric ratio (Fig. 6 of [A]).
 
     Attributes
@@ -196,20 +190,13 @@ class OptimalEfficiencyCurve(ResultDisplay):
     """
 
     variator: str
-    geometric_ratio: np.ndarray
-    efficiency: np.ndarray
-    input_torque_coefficient: np.ndarray
-    speed_ratio: np.ndarray
+    geometric_ratio: np.ndarray = field(metadata=unit("-"))
+    efficiency: np.ndarray = field(metadata=unit("-"))
+    input_torque_coefficient: np.ndarray = field(metadata=unit("-"))
+    speed_ratio: np.ndarray = field(metadata=unit("-"))
     reverse: bool
     converged: np.ndarray
     status: np.ndarray
-
-    def to_dict(self) -> dict:
-        return _plain(self)
-
-    def to_dataframe(self):
-        """One row per point (pandas.DataFrame); scalar attributes as constant columns."""
-        return _frame(self)
 
 
 def _kw(normal_load, input_speed, reverse, options):
