@@ -22,6 +22,7 @@ import numpy as np
 __all__ = [
     "DEFAULT_DISC_ORDER",
     "DEFAULT_LINE_ORDER",
+    "POLE_RULE",
     "DiscQuadrature",
     "LineQuadrature",
     "disc_quadrature",
@@ -29,11 +30,17 @@ __all__ = [
 ]
 
 #: Default rule (radial points, angular points over the circle, fixed split radius, angular
-#: rule): 48 x 32 = 1536 nodes, 768 evaluated by the compiled kernel. Chosen by the study of
-#: docs/quadrature.md on a covering set of operating points: |d nu| <= 5.6e-5, |d t_out| <=
-#: 3.7e-7, force error <= 1.4e-3 of the traction capacity (at spin poles inside the contact;
-#: 1.3e-5 elsewhere); ``tests/contact/test_quadrature.py`` checks it.
-DEFAULT_DISC_ORDER = (48, 32, 0.8, "uniform")
+#: rule, spin-pole rule): 48 x 32 centred nodes (768 evaluated by the compiled kernel), and for
+#: states whose spin pole lies well inside the contact (normalised distance from the centre
+#: below ``POLE_RULE["max_pole"]``) the pole rule of :class:`PoleRule` in the inner disc
+#: (rho < split) with the centred rule's nodes in the outer ring. Chosen by the study of
+#: docs/quadrature.md on a covering set of operating points; ``tests/contact/test_quadrature.py``
+#: checks its errors.
+DEFAULT_DISC_ORDER = (48, 32, 0.8, "uniform", "pole")
+#: The default pole rule (docs/quadrature.md): rays from the spin pole to the circle rho = split,
+#: ``far`` Gauss angles on the half turn facing away from the nearer edge and ``near`` on the
+#: other, ``inner`` Gauss points along each ray; used where |pole| < ``max_pole``.
+POLE_RULE = {"far": 16, "near": 6, "inner": 6, "max_pole": 0.65}
 #: Default order of the line-contact rule (smooth integrand in the angle variable).
 DEFAULT_LINE_ORDER = 48
 
@@ -78,6 +85,7 @@ class DiscQuadrature:
     angle_factor: np.ndarray
     angular: str
     split_radius: float | None = None
+    pole: PoleRule | None = None
 
     @property
     def size(self) -> int:
@@ -119,6 +127,66 @@ class DiscQuadrature:
 
 
 @dataclass(frozen=True, eq=False)
+class PoleRule:
+    r"""Polar rule centred on the spin pole, clipped to the inner disc :math:`\rho < \rho_s`.
+
+    For a contact state whose spin pole :math:`(0, q)` (normalised coordinates, :math:`q =
+    \Delta v_0/(\omega_s b)`) lies inside the inner disc, the sliding direction is a function
+    of the angle about the pole only, and the integrand is smooth along every ray from the pole
+    (the Hertz pressure is analytic for :math:`\rho < 1`). Rays :math:`(\xi, \eta) = (0, q) +
+    d(\cos\vartheta, \sin\vartheta)`, :math:`0 < d < d_s(\vartheta)` to the circle
+    :math:`\rho_s`, cover the half :math:`\xi > 0` for :math:`|\vartheta| < \pi/2`; Gauss–Legendre
+    on the two quarter turns (``far``: away from the nearer edge, ``near``: towards it) and in
+    :math:`d/d_s`. The outer ring :math:`\rho_s < \rho < 1` keeps the centred rule's fixed
+    nodes (where the film turns from Newtonian to saturated).
+
+    Attributes
+    ----------
+    max_pole : float
+        Largest :math:`|q|` given the pole rule (the rest use the centred rule). [-]
+    ray_cos, ray_sin : ndarray
+        Directions of the rays for :math:`q > 0` (for :math:`q < 0` the sine changes sign). [-]
+    ray_weight : ndarray
+        Gauss weights of the ray angles. [rad]
+    inner_t, inner_w : ndarray
+        Gauss–Legendre rule on [0, 1] along each ray. [-]
+    """
+
+    max_pole: float
+    ray_cos: np.ndarray
+    ray_sin: np.ndarray
+    ray_weight: np.ndarray
+    inner_t: np.ndarray
+    inner_w: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return self.ray_cos.size * self.inner_t.size
+
+
+def _gauss01(n):
+    x, w = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+def pole_rule(far: int, near: int, inner: int, max_pole: float, split_radius: float) -> PoleRule:
+    """Build a :class:`PoleRule` (see there); ``max_pole`` must be below ``split_radius``."""
+    if not 0.0 < max_pole < split_radius:
+        raise ValueError("max_pole must be in (0, split_radius)")
+    angles, weights = [], []
+    for sign, n in ((-1.0, far), (1.0, near)):
+        g, w = _gauss01(n)
+        angles.append(sign * 0.5 * np.pi * g)
+        weights.append(0.5 * np.pi * w)
+    th, wth = np.concatenate(angles), np.concatenate(weights)
+    t, wt = _gauss01(inner)
+    arrays = (np.cos(th), np.sin(th), wth, t, wt)
+    for arr in arrays:
+        arr.setflags(write=False)
+    return PoleRule(float(max_pole), *arrays)
+
+
+@dataclass(frozen=True, eq=False)
 class LineQuadrature:
     """Nodes across a Hertz line contact, :math:`x/b_l = \\sin t`.
 
@@ -141,6 +209,7 @@ def disc_quadrature(
     n_angular: int = DEFAULT_DISC_ORDER[1],
     split_radius: float | None = DEFAULT_DISC_ORDER[2],
     angular: str = DEFAULT_DISC_ORDER[3],
+    spin_pole: str | None = None,
 ) -> DiscQuadrature:
     """Polar rule on the unit disc with a split radial Gauss–Legendre rule (see :class:`DiscQuadrature`).
 
@@ -155,6 +224,9 @@ def disc_quadrature(
         Fixed split radius in (0, 1), or None to split at each state's spin pole.
     angular : {"uniform", "gauss"}
         Angular rule (see :class:`DiscQuadrature`); "gauss" needs ``n_angular % 4 == 0``.
+    spin_pole : {"pole", None}
+        "pole": states with the spin pole inside the inner disc use :data:`POLE_RULE` there
+        (:class:`PoleRule`; needs a fixed split). None: the centred rule everywhere.
 
     Returns
     -------
@@ -184,7 +256,14 @@ def disc_quadrature(
     for arr in (t, wt, c, s, factor):
         arr.setflags(write=False)
     split = None if split_radius is None else float(split_radius)
-    return DiscQuadrature(n_radial, n_angular, t, wt, c, s, mean, factor, angular, split)
+    pole = None
+    if spin_pole == "pole":
+        if split is None:
+            raise ValueError("the pole rule needs a fixed split_radius")
+        pole = pole_rule(POLE_RULE["far"], POLE_RULE["near"], POLE_RULE["inner"], POLE_RULE["max_pole"], split)
+    elif spin_pole is not None:
+        raise ValueError(f"spin_pole must be 'pole' or None, got {spin_pole!r}")
+    return DiscQuadrature(n_radial, n_angular, t, wt, c, s, mean, factor, angular, split, pole)
 
 
 @lru_cache(maxsize=16)

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from toroidal.contact.quadrature import (
+    DEFAULT_DISC_ORDER,
     DiscQuadrature,
     LineQuadrature,
     disc_quadrature,
@@ -145,7 +146,7 @@ def ellipse_integrals(
     normalised radius so that each radial segment integrates a smooth function
     (the unsplit rule converges only as :math:`N^{-2}` there).
     """
-    q = quadrature or disc_quadrature()
+    q = quadrature or disc_quadrature(*DEFAULT_DISC_ORDER)
     if q.split_radius is not None:
         arrays = np.broadcast_arrays(semi_axis_x, semi_axis_y, max_pressure, film_thickness, sliding_speed, spin_speed)
         prepared = prepare_ellipse(*arrays[:4], lubricant, q, backend)
@@ -226,6 +227,12 @@ class PreparedEllipse:
     quadrature : DiscQuadrature
     lubricant : toroidal.rheology.fluids.Lubricant
     backend : str
+    pole_fits : tuple or None
+        For a rule with a spin-pole part (``quadrature.pole``): ``(centre, half_width,
+        lnk_coef, lnk_mid, tau_coef)``, polynomial fits in :math:`v = (u - centre)/half\_width`
+        over the inner disc :math:`u_s < u < 1` of :math:`\ln(\eta/(h\tau_L))` and
+        :math:`\tau_L` (shape (n, 11), increasing powers), and the middle of
+        :math:`\ln(\eta/(h\tau_L))` per contact, for the compiled kernel's moving nodes.
     """
 
     semi_axis_x: np.ndarray
@@ -237,6 +244,7 @@ class PreparedEllipse:
     quadrature: DiscQuadrature
     lubricant: object
     backend: str
+    pole_fits: tuple | None = None
 
     @property
     def size(self) -> int:
@@ -266,13 +274,74 @@ class PreparedEllipse:
                                      self.film_thickness[rows], s0, w, self.lubricant, self.quadrature, self.backend)
         _, rho, wr = self.quadrature.fixed_radial_rule()
         if self.backend == "numba":
-            from toroidal.contact.traction_numba import prepared_integrals_compiled
+            from toroidal.contact.traction_numba import (
+                pole_integrals_compiled,
+                prepared_integrals_compiled,
+            )
 
             parallel = rows.size >= PARALLEL_MIN_BATCH and _KERNEL_THREADS["parallel"]
-            out = prepared_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit, self.stiffness,
-                                              s0, w, rho, wr, self.quadrature, parallel=parallel)
+            if self.quadrature.pole is not None:
+                out = pole_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit, self.stiffness,
+                                              s0, w, rho, wr, self.quadrature, self.pole_fits, parallel=parallel)
+            else:
+                out = prepared_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit,
+                                                  self.stiffness, s0, w, rho, wr, self.quadrature, parallel=parallel)
             return EllipseIntegrals(*out)
-        return EllipseIntegrals(*self._numpy_integrals(rows, s0, w, rho, wr))
+        out = self._numpy_integrals(rows, s0, w, rho, wr)
+        if self.quadrature.pole is not None:
+            pole = self._pole_states(rows, s0, w)
+            if pole.any():
+                out[:, pole] = self._numpy_pole_integrals(rows[pole], s0[pole], w[pole], rho, wr)
+        return EllipseIntegrals(*out)
+
+    def _pole_states(self, rows, s0, w):
+        """Whether each evaluation's spin pole lies where the pole rule applies."""
+        return (w != 0.0) & (np.abs(s0) < self.quadrature.pole.max_pole * np.abs(w) * self.semi_axis_y[rows])
+
+    def _numpy_pole_integrals(self, rows, s0, w, rho, wr):
+        """Numpy twin of the spin-pole rule: outer ring on the fixed nodes, inner disc on rays
+        from the pole, the whole ellipse (both halves), exact fields at the moving nodes."""
+        q = self.quadrature
+        pr = q.pole
+        n_outer = q.n_radial // 2
+        a = self.semi_axis_x[rows, None]
+        b = self.semi_axis_y[rows, None]
+        s0c, wc = s0[:, None], w[:, None]
+        # outer ring: the centred rule's nodes j < n_outer
+        xs = [(a * rho[:n_outer]) [:, :, None] * q.cos_angle]
+        ys = [(b * rho[:n_outer])[:, :, None] * q.sin_angle]
+        tl = [np.broadcast_to(self.stress_limit[rows, :n_outer, None], xs[0].shape)]
+        kk = [np.broadcast_to(self.stiffness[rows, :n_outer, None], xs[0].shape)]
+        wt = [np.broadcast_to((wr[:n_outer, None] * q.angle_factor)[None], xs[0].shape)]
+        # inner disc: rays from the pole (0, pole) on x > 0 and their mirror images
+        pole = (s0 / (w * self.semi_axis_y[rows]))[:, None, None]
+        c = pr.ray_cos[None, :, None]
+        s = np.where(pole >= 0.0, 1.0, -1.0) * pr.ray_sin[None, :, None]
+        ds = np.sqrt(q.split_radius**2 - pole * pole * c * c) - pole * s
+        d = ds * pr.inner_t
+        weight = pr.ray_weight[None, :, None] * pr.inner_w * ds * d
+        xi, eta = d * c, pole + d * s
+        u = np.sqrt(np.maximum(1.0 - xi * xi - eta * eta, 0.0))
+        p = self.max_pressure[rows, None, None] * u
+        tau_l = self.lubricant.limiting_shear_stress(p)
+        stiff = self.lubricant.viscosity(p) / (self.film_thickness[rows, None, None] * tau_l)
+        for mirror in (1.0, -1.0):
+            xs.append(mirror * a[:, :, None] * xi)
+            ys.append(b[:, :, None] * eta)
+            tl.append(tau_l)
+            kk.append(stiff)
+            wt.append(np.broadcast_to(weight, xi.shape))
+        n = rows.size
+        x, y, tau_l, stiff, weight = (np.concatenate([v.reshape(n, -1) for v in arr], axis=1) for arr in (xs, ys, tl, kk, wt))
+        vx = s0c - wc * y
+        vy = wc * x
+        speed = np.sqrt(vx * vx + vy * vy)
+        tau = -tau_l * np.expm1(-stiff * speed)
+        diss = np.sum(tau * speed * weight, axis=1)
+        g = tau / np.maximum(speed, 1e-300) * weight
+        area = self.semi_axis_x[rows] * self.semi_axis_y[rows]
+        return np.stack([np.sum(g * vx, axis=1) * area, np.sum(g * vy, axis=1) * area,
+                         np.sum(g * (x * vy - y * vx), axis=1) * area, diss * area])
 
     def _numpy_integrals(self, rows, s0_all, w_all, rho, wr):
         q = self.quadrature
@@ -327,7 +396,7 @@ def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubr
     -------
     PreparedEllipse
     """
-    q = quadrature or disc_quadrature()
+    q = quadrature or disc_quadrature(*DEFAULT_DISC_ORDER)
     arrays = np.broadcast_arrays(semi_axis_x, semi_axis_y, max_pressure, film_thickness)
     a, b, p0, h = (np.array(np.ravel(v), dtype=float) for v in arrays)  # own, writable copies
     if q.split_radius is None:
@@ -336,7 +405,35 @@ def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubr
     p = p0[:, None] * u
     tau_l = np.ascontiguousarray(lubricant.limiting_shear_stress(p), dtype=float)
     stiffness = np.ascontiguousarray(lubricant.viscosity(p) / (h[:, None] * tau_l), dtype=float)
-    return PreparedEllipse(a, b, p0, h, tau_l, stiffness, q, lubricant, _check_backend(backend))
+    fits = _pole_fits(p0, h, lubricant, q) if q.pole is not None else None
+    return PreparedEllipse(a, b, p0, h, tau_l, stiffness, q, lubricant, _check_backend(backend), fits)
+
+
+#: Degree of the inner-disc fits of the spin-pole rule (the compiled kernel's ``_poly10``).
+FIT_DEGREE = 10
+
+
+def _pole_fits(p0, h, lubricant, quadrature):
+    """Polynomial fits of ln(eta/(h tau_L)) and tau_L in u over the inner disc (see PreparedEllipse).
+
+    Interpolation at the Chebyshev points of degree FIT_DEGREE, converted to powers of
+    v in [-1, 1]; for the Roelands viscosity the fit error is ~1e-11 (its singularity
+    p = -p_R lies far from [u_s, 1]); the limiting stress (linear in p) is exact.
+    """
+    from numpy.polynomial import chebyshev
+
+    u_s = float(np.sqrt(1.0 - quadrature.split_radius**2))
+    centre, half = 0.5 * (1.0 + u_s), 0.5 * (1.0 - u_s)
+    v = np.cos(np.pi * (np.arange(FIT_DEGREE + 1) + 0.5) / (FIT_DEGREE + 1))
+    p = p0[:, None] * (centre + half * v)
+    tau_l = lubricant.limiting_shear_stress(p)
+    lnk = np.log(lubricant.viscosity(p) / (h[:, None] * tau_l))
+    coefs = []
+    for field in (lnk, tau_l):
+        cheb = chebyshev.chebfit(v, field.T, FIT_DEGREE)  # shape (degree + 1, n)
+        coefs.append(np.ascontiguousarray(np.stack([chebyshev.cheb2poly(c) for c in cheb.T]), dtype=float))
+    lnk_mid = np.ascontiguousarray(0.5 * (lnk.max(axis=1) + lnk.min(axis=1)))
+    return centre, half, coefs[0], lnk_mid, coefs[1]
 
 
 #: Whether the compiled kernel may use numba's parallel threads on large batches: off by

@@ -192,3 +192,170 @@ def prepared_integrals_compiled(rows, a, b, tl, k, s0, w, rho, wr, quadrature, p
            np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
            np.ascontiguousarray(quadrature.angle_factor[half]), out)
     return out
+
+
+# --------------------------------------------------------------------------- spin-pole rule
+# States whose spin pole (0, q) lies inside the inner disc rho < split (|q| < max_pole) integrate
+# the inner disc on rays from the pole (toroidal.contact.quadrature.PoleRule): the sliding
+# direction is constant along each ray, so the integrand is smooth there. The nodes move with q,
+# so their fields come from per-geometry polynomial fits in u over [u_s, 1] (degree 10,
+# toroidal.contact.traction.FIT_DEGREE, built by prepare_ellipse): ln(eta / (h tau_L)) and tau_L. The outer ring keeps
+# the centred rule's fixed nodes and prepared fields.
+
+@njit(inline="always", fastmath=True)
+def _exp_bounded(y):  # pragma: no cover - compiled
+    """exp(y) for |y| <= 40 (clamped) to ~1e-13 relative, branch-free (vectorisable)."""
+    return 1.0 - _one_minus_exp_neg_signed(y)
+
+
+@njit(inline="always", fastmath=True)
+def _one_minus_exp_neg_signed(y):  # pragma: no cover - compiled
+    """-expm1(y) for |y| <= 40 (clamped): Taylor of expm1 at y/64 and six doublings."""
+    z = max(min(y, 40.0), -40.0) * 0.015625
+    d = _INV_FACT[12]
+    d = _INV_FACT[11] + z * d
+    d = _INV_FACT[10] + z * d
+    d = _INV_FACT[9] + z * d
+    d = _INV_FACT[8] + z * d
+    d = _INV_FACT[7] + z * d
+    d = _INV_FACT[6] + z * d
+    d = _INV_FACT[5] + z * d
+    d = _INV_FACT[4] + z * d
+    d = _INV_FACT[3] + z * d
+    d = _INV_FACT[2] + z * d
+    d = _INV_FACT[1] + z * d
+    d = z * (_INV_FACT[0] + z * d)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    return -d
+
+
+@njit(inline="always", fastmath=True)
+def _poly10(c, i, v):  # pragma: no cover - compiled
+    """Horner of the degree-10 polynomial c[i, 0] + c[i, 1] v + ... (unrolled)."""
+    r = c[i, 10]
+    r = c[i, 9] + v * r
+    r = c[i, 8] + v * r
+    r = c[i, 7] + v * r
+    r = c[i, 6] + v * r
+    r = c[i, 5] + v * r
+    r = c[i, 4] + v * r
+    r = c[i, 3] + v * r
+    r = c[i, 2] + v * r
+    r = c[i, 1] + v * r
+    return c[i, 0] + v * r
+
+
+@njit(inline="always", fastmath=True)
+def _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
+              fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out):  # pragma: no cover - compiled
+    sq = s0[q]
+    wq = w[q]
+    pole = sq / (wq * b[i])
+    sgn = 1.0 if pole >= 0.0 else -1.0
+    fx = 0.0
+    mn = 0.0
+    diss = 0.0
+    # outer ring: the centred rule's fixed nodes j < n_outer
+    for m in range(cphi.shape[0]):
+        ac = a[i] * cphi[m]
+        bs = b[i] * sphi[m]
+        fxm = 0.0
+        mnm = 0.0
+        dm = 0.0
+        for j in range(n_outer):
+            x = ac * rho[j]
+            y = bs * rho[j]
+            vx = sq - wq * y
+            vy = wq * x
+            sp = math.sqrt(vx * vx + vy * vy)
+            tau = tl[i, j] * _one_minus_exp_neg(k[i, j] * sp)
+            dm += tau * sp * wr[j]
+            g = tau / max(sp, 1e-300) * wr[j]
+            fxm += g * vx
+            mnm += g * (x * vy - y * vx)
+        fx += fphi[m] * fxm
+        mn += fphi[m] * mnm
+        diss += fphi[m] * dm
+    # inner disc: rays from the pole (0, pole) to the circle rho = split
+    kmid = math.exp(lnk_mid[i])
+    for jt in range(ti.shape[0]):
+        tj = ti[jt]
+        wj = 2.0 * wi[jt]  # the half x > 0, doubled
+        for r in range(rc.shape[0]):
+            c = rc[r]
+            s = sgn * rsn[r]
+            ds = math.sqrt(split * split - pole * pole * c * c) - pole * s
+            d = ds * tj
+            wgt = rw[r] * wj * ds * d
+            xi = d * c
+            eta = pole + d * s
+            u = math.sqrt(max(1.0 - xi * xi - eta * eta, 0.0))
+            v = (u - fit_centre) / fit_half
+            kk = kmid * _exp_bounded(_poly10(lnk_c, i, v) - lnk_mid[i])
+            tli = _poly10(tl_c, i, v)
+            x = a[i] * xi
+            y = b[i] * eta
+            vx = sq - wq * y
+            vy = wq * x
+            sp = math.sqrt(vx * vx + vy * vy)
+            tau = tli * _one_minus_exp_neg(kk * sp)
+            diss += tau * sp * wgt
+            g = tau / max(sp, 1e-300) * wgt
+            fx += g * vx
+            mn += g * (x * vy - y * vx)
+    area = a[i] * b[i]
+    out[0, q] = fx * area
+    out[1, q] = 0.0
+    out[2, q] = mn * area
+    out[3, q] = diss * area
+
+
+@njit(cache=True, fastmath=True)
+def _pole_serial(rows, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
+                 max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out):  # pragma: no cover - compiled
+    for q in range(rows.shape[0]):
+        i = rows[q]
+        if w[q] != 0.0 and abs(s0[q]) < max_pole * abs(w[q]) * b[i]:
+            _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
+                      fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out)
+        else:
+            _prepared_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, out)
+
+
+@njit(cache=True, fastmath=True, parallel=True)
+def _pole_parallel(rows, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
+                   max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out):  # pragma: no cover - compiled
+    for q in prange(rows.shape[0]):
+        i = rows[q]
+        if w[q] != 0.0 and abs(s0[q]) < max_pole * abs(w[q]) * b[i]:
+            _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
+                      fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out)
+        else:
+            _prepared_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, out)
+
+
+def pole_integrals_compiled(rows, a, b, tl, k, s0, w, rho, wr, quadrature, fits, parallel=False) -> np.ndarray:
+    """Compiled kernel of prepared contacts with the spin-pole rule; returns shape (4, n).
+
+    ``fits`` = (fit_centre, fit_half, lnk_coef, lnk_mid, tl_coef) of the inner disc, as built by
+    :func:`toroidal.contact.traction.prepare_ellipse`.
+    """
+    half = quadrature.cos_angle > 0.0
+    if 2 * np.count_nonzero(half) != quadrature.n_angular:
+        raise ValueError("the angular rule must pair its nodes under x -> -x")
+    pr = quadrature.pole
+    out = np.empty((4, rows.shape[0]))
+    kernel = _pole_parallel if parallel else _pole_serial
+    fit_centre, fit_half, lnk_c, lnk_mid, tl_c = fits
+    kernel(rows, a, b, tl, k, s0, w, rho, 2.0 * wr,
+           np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
+           np.ascontiguousarray(quadrature.angle_factor[half]), quadrature.n_radial // 2,
+           np.asarray(pr.ray_cos), np.asarray(pr.ray_sin), np.asarray(pr.ray_weight), np.asarray(pr.inner_t),
+           np.asarray(pr.inner_w), float(quadrature.split_radius), float(pr.max_pole),
+           float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, out)
+    return out
