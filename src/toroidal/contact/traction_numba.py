@@ -252,7 +252,7 @@ def _poly10(c, i, v):  # pragma: no cover - compiled
 
 @njit(inline="always", fastmath=True)
 def _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
-              fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out):  # pragma: no cover - compiled
+              fit_centre, fit_half, lnk_c, lnk_mid, tl_c, scratch, out):  # pragma: no cover - compiled
     sq = s0[q]
     wq = w[q]
     pole = sq / (wq * b[i])
@@ -281,33 +281,46 @@ def _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, 
         fx += fphi[m] * fxm
         mn += fphi[m] * mnm
         diss += fphi[m] * dm
-    # inner disc: rays from the pole (0, pole) to the circle rho = split
+    # inner disc: rays from the pole (0, pole) to the circle rho = split; node positions and
+    # weights first (scratch rows of the caller), then the integrand over the flat nodes
+    nt = ti.shape[0]
+    nr = rc.shape[0]
+    for r in range(nr):
+        c = rc[r]
+        s = sgn * rsn[r]
+        ds = math.sqrt(split * split - pole * pole * c * c) - pole * s
+        for jt in range(nt):
+            d = ds * ti[jt]
+            node = r * nt + jt
+            scratch[0, node] = d * c
+            scratch[1, node] = pole + d * s
+            scratch[2, node] = 2.0 * rw[r] * wi[jt] * ds * d  # the half x > 0, doubled
     kmid = math.exp(lnk_mid[i])
-    for jt in range(ti.shape[0]):
-        tj = ti[jt]
-        wj = 2.0 * wi[jt]  # the half x > 0, doubled
-        for r in range(rc.shape[0]):
-            c = rc[r]
-            s = sgn * rsn[r]
-            ds = math.sqrt(split * split - pole * pole * c * c) - pole * s
-            d = ds * tj
-            wgt = rw[r] * wj * ds * d
-            xi = d * c
-            eta = pole + d * s
-            u = math.sqrt(max(1.0 - xi * xi - eta * eta, 0.0))
-            v = (u - fit_centre) / fit_half
-            kk = kmid * _exp_bounded(_poly10(lnk_c, i, v) - lnk_mid[i])
-            tli = _poly10(tl_c, i, v)
-            x = a[i] * xi
-            y = b[i] * eta
-            vx = sq - wq * y
-            vy = wq * x
-            sp = math.sqrt(vx * vx + vy * vy)
-            tau = tli * _one_minus_exp_neg(kk * sp)
-            diss += tau * sp * wgt
-            g = tau / max(sp, 1e-300) * wgt
-            fx += g * vx
-            mn += g * (x * vy - y * vx)
+    mid = lnk_mid[i]
+    fxi = 0.0
+    mni = 0.0
+    di = 0.0
+    for node in range(nr * nt):
+        xi = scratch[0, node]
+        eta = scratch[1, node]
+        wgt = scratch[2, node]
+        u = math.sqrt(max(1.0 - xi * xi - eta * eta, 0.0))
+        v = (u - fit_centre) / fit_half
+        kk = kmid * _exp_bounded(_poly10(lnk_c, i, v) - mid)
+        tli = _poly10(tl_c, i, v)
+        x = a[i] * xi
+        y = b[i] * eta
+        vx = sq - wq * y
+        vy = wq * x
+        sp = math.sqrt(vx * vx + vy * vy)
+        tau = tli * _one_minus_exp_neg(kk * sp)
+        di += tau * sp * wgt
+        g = tau / max(sp, 1e-300) * wgt
+        fxi += g * vx
+        mni += g * (x * vy - y * vx)
+    fx += fxi
+    mn += mni
+    diss += di
     area = a[i] * b[i]
     out[0, q] = fx * area
     out[1, q] = 0.0
@@ -318,11 +331,12 @@ def _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, 
 @njit(cache=True, fastmath=True)
 def _pole_serial(rows, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
                  max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out):  # pragma: no cover - compiled
+    scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
     for q in range(rows.shape[0]):
         i = rows[q]
         if w[q] != 0.0 and abs(s0[q]) < max_pole * abs(w[q]) * b[i]:
             _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
-                      fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out)
+                      fit_centre, fit_half, lnk_c, lnk_mid, tl_c, scratch, out)
         else:
             _prepared_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, out)
 
@@ -332,9 +346,10 @@ def _pole_parallel(rows, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer,
                    max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out):  # pragma: no cover - compiled
     for q in prange(rows.shape[0]):
         i = rows[q]
+        scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
         if w[q] != 0.0 and abs(s0[q]) < max_pole * abs(w[q]) * b[i]:
             _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
-                      fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out)
+                      fit_centre, fit_half, lnk_c, lnk_mid, tl_c, scratch, out)
         else:
             _prepared_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, out)
 
