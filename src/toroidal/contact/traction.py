@@ -316,7 +316,7 @@ class PreparedEllipse:
         # inner disc: rays from the pole (0, pole) on x > 0 and their mirror images
         pole = (s0 / (w * self.semi_axis_y[rows]))[:, None, None]
         c = pr.ray_cos[None, :, None]
-        s = np.where(pole >= 0.0, 1.0, -1.0) * pr.ray_sin[None, :, None]
+        s = np.copysign(1.0, pole) * pr.ray_sin[None, :, None]  # -0.0 too (exact symmetry in w)
         ds = np.sqrt(q.split_radius**2 - pole * pole * c * c) - pole * s
         d = ds * pr.inner_t
         weight = pr.ray_weight[None, :, None] * pr.inner_w * ds * d

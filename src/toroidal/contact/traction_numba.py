@@ -256,7 +256,7 @@ def _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, 
     sq = s0[q]
     wq = w[q]
     pole = sq / (wq * b[i])
-    sgn = 1.0 if pole >= 0.0 else -1.0
+    sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
     fx = 0.0
     mn = 0.0
     diss = 0.0
