@@ -37,11 +37,21 @@ KEYS = ("a_m", "b_m", "p_max_pa", "h_m", "sliding_speed_mps", "spin_speed_rad_s"
 NU_TOL = 1e-4
 T_OUT_TOL = 1e-6
 #: The default rule's measured contact errors on the covering set, with ~20 % margin
-#: (docs/quadrature.md, table 1): force 1.41e-3 of the capacity, moment 9.2e-4 of the moment
-#: capacity, dissipation 3.8e-5. The force error sits at spin-dominated states with the spin
-#: pole inside the contact, at low torque; the issue's target of 1e-4 of capacity is NOT met
-#: there by any centred polar rule below ~8000 nodes (see docs/quadrature.md).
-FORCE_TOL, MOMENT_TOL, DISSIPATION_TOL = 1.7e-3, 1.1e-3, 5e-5
+#: (docs/quadrature.md, table 1): force 3.8e-4 of the capacity, moment 7.0e-4 of the moment
+#: capacity, dissipation 3.8e-5. The largest errors sit at states whose spin pole lies near
+#: the contact edge (0.65 < |q| < 1.1), where neither the pole rule nor the centred rule is
+#: used at its best; the issue's target of 1e-4 of capacity is met everywhere else (below).
+FORCE_TOL, MOMENT_TOL, DISSIPATION_TOL = 4.6e-4, 8.4e-4, 5e-5
+#: The issue's force target (1e-4 of the capacity), met by the default rule where the spin
+#: pole is well inside the contact (|q| < 0.65, the pole rule: measured 7.1e-5 force, 5.4e-5
+#: moment) and well outside it (|q| > 1.1: 2.7e-5, 4.2e-5).
+TARGET = 1e-4
+
+
+def _pole_distance(rows):
+    """|q| = |dv0 / (omega_s b)| of the covering set's contact states (input, then output side)."""
+    return np.concatenate([np.abs([r[f"{s}_sliding_speed_mps"] / (r[f"{s}_spin_speed_rad_s"] * r[f"{s}_b_m"])
+                                   if r[f"{s}_spin_speed_rad_s"] else np.inf for r in rows]) for s in ("in", "out")])
 
 
 def _states():
@@ -76,10 +86,17 @@ def test_covering_set_contact_errors_at_the_default_rule():
     assert err["force"].max() < FORCE_TOL
     assert err["moment"].max() < MOMENT_TOL
     assert err["dissipation"].max() < DISSIPATION_TOL
-    # away from spin poles inside the contact, the force error is an order smaller
-    pole = np.concatenate([np.abs([r[f"{s}_sliding_speed_mps"] / (r[f"{s}_spin_speed_rad_s"] * r[f"{s}_b_m"])
-                                   if r[f"{s}_spin_speed_rad_s"] else np.inf for r in ROWS]) for s in ("in", "out")])
-    assert err["force"][pole > 1.2].max() < 1e-4  # measured 1.3e-5
+    pole = _pole_distance(ROWS)
+    for band in (pole < 0.65, pole > 1.1):  # the pole rule; the centred rule far from the pole
+        assert err["force"][band].max() < TARGET
+        assert err["moment"][band].max() < TARGET
+
+
+def test_pole_rule_beats_the_centred_rule_where_the_pole_is_inside():
+    # the same centred nodes without the pole rule: 1.4e-3 of the capacity at |q| < 0.65
+    pole = _pole_distance(ROWS) < 0.65
+    centred = contact_errors(ROWS, DEFAULT_DISC_ORDER[:4])["force"][pole].max()
+    assert centred > 10 * contact_errors(ROWS, DEFAULT_DISC_ORDER)["force"][pole].max()
 
 
 def test_covering_set_efficiency_and_output_torque_at_the_default_rule():
@@ -103,6 +120,6 @@ def test_reference_rule_is_converged():
 
 
 def test_error_decreases_with_order():
-    orders = [(24, 16, 0.8), (48, 32, 0.8), (96, 64, 0.8)]
+    orders = [(24, 16, 0.8), (48, 32, 0.8), (96, 64, 0.8)]  # the centred rule alone
     errors = [contact_errors(ROWS, o)["force"].max() for o in orders]
     assert errors[0] > 2 * errors[1] > 4 * errors[2]

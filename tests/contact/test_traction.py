@@ -132,7 +132,7 @@ def test_compiled_and_numpy_kernels_agree():
     np.testing.assert_allclose(a.dissipation, b.dissipation, rtol=1e-11)
 
 
-@pytest.mark.parametrize("order", [(48, 32, 0.8, "uniform"), (32, 24, 0.7, "gauss"), (24, 16, None, "uniform"), (24, 16, None, "gauss")])
+@pytest.mark.parametrize("order", [(48, 32, 0.8, "uniform", "pole"), (48, 32, 0.8, "uniform"), (32, 24, 0.7, "gauss"), (24, 16, None, "uniform"), (24, 16, None, "gauss")])
 def test_compiled_and_numpy_kernels_agree_on_every_kind_of_rule(order):
     rng = np.random.default_rng(11)
     n = 200
@@ -199,3 +199,44 @@ def test_gauss_angular_rule_integrates_known_moments():
     npt.assert_allclose(area, np.pi, rtol=1e-13)
     # the second moment of x over the unit disc, pi / 4: polynomial in cos(phi), exact
     npt.assert_allclose((wr[:, None] * rho[:, None] ** 2 * q.cos_angle**2 * q.angle_factor).sum(), np.pi / 4, rtol=1e-13)
+
+
+def test_exp_bounded_is_accurate_to_rounding():
+    from numba import njit
+
+    from toroidal.contact.traction_numba import _exp_bounded
+
+    @njit
+    def evaluate(x):
+        out = np.empty_like(x)
+        for i in range(x.size):
+            out[i] = _exp_bounded(x[i])
+        return out
+
+    x = np.linspace(-40.0, 40.0, 8001)
+    got = evaluate(x)
+    # 1 + expm1(y): absolute accuracy ~1e-16 below y = 0, so relative 1e-16 e^{|y|}; the kernel
+    # uses it at |y| <= ~7 (ln(eta / (h tau_L)) about its middle over the inner disc), where
+    # that is < 2e-13; above 0 the Taylor remainder (2e-14 at |y/64| <= 0.625) amplified by
+    # the doublings (64x at y = 40)
+    use = np.abs(x) <= 10.0
+    npt.assert_allclose(got[use], np.exp(x[use]), rtol=5e-12)
+    npt.assert_allclose(got[x > 0], np.exp(x[x > 0]), rtol=1e-12)  # measured 5.7e-13 at y = 40
+    npt.assert_allclose(got[x < 0], np.exp(x[x < 0]), rtol=0, atol=5e-16)
+
+
+@pytest.mark.parametrize("pole", [0.0, 0.3, -0.6])
+def test_pole_rule_integrates_known_moments_of_the_inner_disc(pole):
+    # rays from the pole (0, q) to the circle rho_s: the half disc's area pi rho_s^2 / 2 and
+    # its second moment of y, pi rho_s^4 / 8 (polynomials along each ray: exact to rounding
+    # up to the angular rule's accuracy for the smooth ray length)
+    q = disc_quadrature(48, 32, 0.8, "uniform", "pole")
+    pr, rs = q.pole, q.split_radius
+    s = np.copysign(1.0, pole) * pr.ray_sin[:, None]
+    c = pr.ray_cos[:, None]
+    ds = np.sqrt(rs**2 - pole**2 * c**2) - pole * s
+    d = ds * pr.inner_t
+    w = pr.ray_weight[:, None] * pr.inner_w * ds * d
+    eta = pole + d * s
+    npt.assert_allclose(w.sum(), np.pi * rs**2 / 2, rtol=1e-6)
+    npt.assert_allclose((w * eta**2).sum(), np.pi * rs**4 / 8, rtol=1e-6)

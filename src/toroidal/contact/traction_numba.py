@@ -204,7 +204,8 @@ def prepared_integrals_compiled(rows, a, b, tl, k, s0, w, rho, wr, quadrature, p
 
 @njit(inline="always", fastmath=True)
 def _exp_bounded(y):  # pragma: no cover - compiled
-    """exp(y) for |y| <= 40 (clamped) to ~1e-13 relative, branch-free (vectorisable)."""
+    """exp(y) for |y| <= 40 (clamped), branch-free (vectorisable): 1 + expm1(y), so ~1e-13
+    relative above 0 and ~1e-16 absolute below (the kernel centres y on the fit's middle)."""
     return 1.0 - _one_minus_exp_neg_signed(y)
 
 
