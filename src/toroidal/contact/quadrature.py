@@ -14,7 +14,7 @@ odd integrands (the lateral force at zero side slip) vanish to rounding.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -37,10 +37,17 @@ __all__ = [
 #: docs/quadrature.md on a covering set of operating points; ``tests/contact/test_quadrature.py``
 #: checks its errors.
 DEFAULT_DISC_ORDER = (48, 32, 0.8, "uniform", "pole")
-#: The default pole rule (docs/quadrature.md): rays from the spin pole to the circle rho = split,
-#: ``far`` Gauss angles on the half turn facing away from the nearer edge and ``near`` on the
-#: other, ``inner`` Gauss points along each ray; used where |pole| < ``max_pole``.
-POLE_RULE = {"far": 16, "near": 6, "inner": 6, "max_pole": 0.65}
+#: The default spin-pole adapted rule (:class:`PoleRule`, docs/quadrature.md): rays from the pole
+#: (``far`` + ``near`` angles, ``inner`` points along each) where |q| < ``max_pole``; the split
+#: nearest the pole with a one-sided angular rule where |q| < ``edge_max``; fewer angles beyond.
+POLE_RULE = {
+    "far": 16, "near": 6, "inner": 6, "max_pole": 0.65,
+    # near the edge: the split nearest the pole (0.01 apart to 0.8, 0.025 beyond), 8 + 4 angles
+    "edge_max": 1.25, "edge_near": 8, "edge_far": 4,
+    "split_grid": tuple(np.round(np.concatenate([np.arange(0.65, 0.795, 0.01), np.arange(0.8, 0.96, 0.025)]), 4)),
+    # well outside: 16 uniform angles over the circle
+    "far_angular": 16,
+}
 #: Default order of the line-contact rule (smooth integrand in the angle variable).
 DEFAULT_LINE_ORDER = 48
 
@@ -128,28 +135,51 @@ class DiscQuadrature:
 
 @dataclass(frozen=True, eq=False)
 class PoleRule:
-    r"""Polar rule centred on the spin pole, clipped to the inner disc :math:`\rho < \rho_s`.
+    r"""The spin-pole adapted rule: a choice among three rules by the pole's position.
 
-    For a contact state whose spin pole :math:`(0, q)` (normalised coordinates, :math:`q =
-    \Delta v_0/(\omega_s b)`) lies inside the inner disc, the sliding direction is a function
-    of the angle about the pole only, and the integrand is smooth along every ray from the pole
-    (the Hertz pressure is analytic for :math:`\rho < 1`). Rays :math:`(\xi, \eta) = (0, q) +
-    d(\cos\vartheta, \sin\vartheta)`, :math:`0 < d < d_s(\vartheta)` to the circle
-    :math:`\rho_s`, cover the half :math:`\xi > 0` for :math:`|\vartheta| < \pi/2`; Gauss–Legendre
-    on the two quarter turns (``far``: away from the nearer edge, ``near``: towards it) and in
-    :math:`d/d_s`. The outer ring :math:`\rho_s < \rho < 1` keeps the centred rule's fixed
-    nodes (where the film turns from Newtonian to saturated).
+    The sliding direction turns once around the spin pole :math:`(0, q)` (normalised
+    coordinates, :math:`q = \Delta v_0/(\omega_s b)`); a polar rule centred on the contact
+    converges slowly where the pole is inside or near the contact (docs/quadrature.md).
+    Each contact state gets one of
+
+    * :math:`|q| <` ``max_pole`` (pole well inside): the inner disc :math:`\rho < \rho_s`
+      (the centred rule's split) on rays from the pole — the sliding direction is constant
+      along each ray and the integrand smooth there — and the outer ring on the centred
+      rule's fixed nodes. Rays :math:`(\xi, \eta) = (0, q) + d(\cos\vartheta,
+      \sin\vartheta)`, :math:`0 < d < d_s(\vartheta)`, cover the half :math:`\xi > 0` for
+      :math:`|\vartheta| < \pi/2`: Gauss–Legendre on the quarter turn facing away from the
+      nearer edge (``far`` angles) and the other (``near``), and in :math:`d/d_s`.
+    * ``max_pole`` :math:`\le |q| <` ``edge_max`` (pole near the edge): the centred product
+      rule split at the radius of ``split_grid`` nearest :math:`\min(|q|, \max` grid) — the
+      kink of the integrand at the pole's radius then sits at a segment end — with a
+      one-sided Gauss angular rule, ``edge_near`` nodes on the quarter turn towards the
+      pole and ``edge_far`` on the other.
+    * :math:`|q| \ge` ``edge_max`` (pole well outside): the centred rule with
+      ``far_angular`` uniform angles over the circle (the integrand is smooth).
+
+    All radial nodes are fixed, so the fields are evaluated once per contact geometry,
+    except on the rays of the first case, where the kernel takes them from per-geometry
+    polynomial fits in :math:`u` (:func:`toroidal.contact.traction.prepare_ellipse`).
 
     Attributes
     ----------
-    max_pole : float
-        Largest :math:`|q|` given the pole rule (the rest use the centred rule). [-]
-    ray_cos, ray_sin : ndarray
-        Directions of the rays for :math:`q > 0` (for :math:`q < 0` the sine changes sign). [-]
-    ray_weight : ndarray
-        Gauss weights of the ray angles. [rad]
+    max_pole, edge_max : float
+        Thresholds of :math:`|q|`. [-]
+    ray_cos, ray_sin, ray_weight : ndarray
+        Ray directions for :math:`q > 0` (the sine changes sign for :math:`q < 0`) and
+        their Gauss weights. [-], [-], [rad]
     inner_t, inner_w : ndarray
         Gauss–Legendre rule on [0, 1] along each ray. [-]
+    split_grid : ndarray, shape (K,)
+        Split radii of the near-edge rule. [-]
+    grid_u, grid_rho, grid_weight : ndarray, shape (K, n_radial)
+        Radial nodes of each split (as :meth:`DiscQuadrature.radial_rule`, weights of
+        :math:`\int f\,u\,du` without the angular weight). [-]
+    edge_cos, edge_sin, edge_weight : ndarray
+        One-sided angles on the half :math:`\xi > 0` for :math:`q > 0`, weights summing to
+        :math:`\pi`. [-], [-], [rad]
+    far_cos, far_sin, far_weight : ndarray
+        Uniform angles on the half :math:`\xi > 0`, weights summing to :math:`\pi`. [-]
     """
 
     max_pole: float
@@ -158,10 +188,25 @@ class PoleRule:
     ray_weight: np.ndarray
     inner_t: np.ndarray
     inner_w: np.ndarray
+    edge_max: float
+    split_grid: np.ndarray
+    grid_u: np.ndarray
+    grid_rho: np.ndarray
+    grid_weight: np.ndarray
+    edge_cos: np.ndarray
+    edge_sin: np.ndarray
+    edge_weight: np.ndarray
+    far_cos: np.ndarray
+    far_sin: np.ndarray
+    far_weight: np.ndarray
 
     @property
     def size(self) -> int:
         return self.ray_cos.size * self.inner_t.size
+
+    def split_index(self, pole):
+        """Index into ``split_grid`` of the near-edge rule for pole distances ``pole`` (>= 0)."""
+        return np.argmin(np.abs(self.split_grid[:, None] - np.minimum(pole, self.split_grid[-1])), axis=0)
 
 
 def _gauss01(n):
@@ -169,21 +214,36 @@ def _gauss01(n):
     return 0.5 * (x + 1.0), 0.5 * w
 
 
-def pole_rule(far: int, near: int, inner: int, max_pole: float, split_radius: float) -> PoleRule:
-    """Build a :class:`PoleRule` (see there); ``max_pole`` must be below ``split_radius``."""
-    if not 0.0 < max_pole < split_radius:
-        raise ValueError("max_pole must be in (0, split_radius)")
+def _quarter_turns(n_down, n_up):
+    """Gauss angles on (-pi/2, 0) (n_down) and (0, pi/2) (n_up) with their weights."""
     angles, weights = [], []
-    for sign, n in ((-1.0, far), (1.0, near)):
+    for sign, n in ((-1.0, n_down), (1.0, n_up)):
         g, w = _gauss01(n)
         angles.append(sign * 0.5 * np.pi * g)
         weights.append(0.5 * np.pi * w)
-    th, wth = np.concatenate(angles), np.concatenate(weights)
-    t, wt = _gauss01(inner)
-    arrays = (np.cos(th), np.sin(th), wth, t, wt)
+    return np.concatenate(angles), np.concatenate(weights)
+
+
+def pole_rule(n_radial: int, split_radius: float, spec=None) -> PoleRule:
+    """Build the :class:`PoleRule` of ``spec`` (default :data:`POLE_RULE`) for ``n_radial`` radial nodes."""
+    spec = dict(POLE_RULE if spec is None else spec)
+    if not 0.0 < spec["max_pole"] < split_radius:
+        raise ValueError("max_pole must be in (0, split_radius)")
+    th, wth = _quarter_turns(spec["far"], spec["near"])
+    t, wt = _gauss01(spec["inner"])
+    grid = np.asarray(spec["split_grid"], dtype=float)
+    base = _centred_rule(n_radial, 4, None, "uniform")
+    u, rho, w = base.radial_rule(grid)
+    w = w / base.angle_weight
+    the, whe = _quarter_turns(spec["edge_far"], spec["edge_near"])
+    nf = spec["far_angular"] // 2
+    phf = (np.arange(nf) + 0.5) * (np.pi / nf) - 0.5 * np.pi  # uniform on the half, offset by half a step
+    arrays = (np.cos(th), np.sin(th), wth, t, wt, float(spec["edge_max"]), grid, u, rho, w, np.cos(the), np.sin(the),
+              whe, np.cos(phf), np.sin(phf), np.full(nf, np.pi / nf))
     for arr in arrays:
-        arr.setflags(write=False)
-    return PoleRule(float(max_pole), *arrays)
+        if isinstance(arr, np.ndarray):
+            arr.setflags(write=False)
+    return PoleRule(float(spec["max_pole"]), *arrays)
 
 
 @dataclass(frozen=True, eq=False)
@@ -201,6 +261,31 @@ class LineQuadrature:
     n: int
     pressure_factor: np.ndarray
     weight: np.ndarray
+
+
+def _centred_rule(n_radial, n_angular, split, angular):
+    if n_radial < 4 or n_radial % 2 or n_angular < 4 or n_angular % 2:
+        raise ValueError("n_radial and n_angular must be even and >= 4")
+    x, w = np.polynomial.legendre.leggauss(n_radial // 2)
+    t = 0.5 * (x + 1.0)
+    wt = 0.5 * w
+    mean = 2.0 * np.pi / n_angular
+    if angular == "uniform":
+        phi = (np.arange(n_angular) + 0.5) * mean
+        factor = np.ones(n_angular)
+    elif angular == "gauss":
+        if n_angular % 4:
+            raise ValueError("the Gauss angular rule needs n_angular divisible by 4")
+        xa, wa = np.polynomial.legendre.leggauss(n_angular // 2)
+        half = 0.5 * np.pi * xa  # |phi| < pi/2, mirrored to pi - phi
+        phi = np.concatenate([half, np.pi - half])
+        factor = np.concatenate([wa, wa]) * (0.5 * np.pi) / mean
+    else:
+        raise ValueError(f"angular must be 'uniform' or 'gauss', got {angular!r}")
+    c, s = np.cos(phi), np.sin(phi)
+    for arr in (t, wt, c, s, factor):
+        arr.setflags(write=False)
+    return DiscQuadrature(n_radial, n_angular, t, wt, c, s, mean, factor, angular, split)
 
 
 @lru_cache(maxsize=32)
@@ -232,38 +317,18 @@ def disc_quadrature(
     -------
     DiscQuadrature
     """
-    if n_radial < 4 or n_radial % 2 or n_angular < 4 or n_angular % 2:
-        raise ValueError("n_radial and n_angular must be even and >= 4")
     if split_radius is not None and not 0.0 < split_radius < 1.0:
         raise ValueError("split_radius must be in (0, 1) or None")
-    x, w = np.polynomial.legendre.leggauss(n_radial // 2)
-    t = 0.5 * (x + 1.0)
-    wt = 0.5 * w
-    mean = 2.0 * np.pi / n_angular
-    if angular == "uniform":
-        phi = (np.arange(n_angular) + 0.5) * mean
-        factor = np.ones(n_angular)
-    elif angular == "gauss":
-        if n_angular % 4:
-            raise ValueError("the Gauss angular rule needs n_angular divisible by 4")
-        xa, wa = np.polynomial.legendre.leggauss(n_angular // 2)
-        half = 0.5 * np.pi * xa  # |phi| < pi/2, mirrored to pi - phi
-        phi = np.concatenate([half, np.pi - half])
-        factor = np.concatenate([wa, wa]) * (0.5 * np.pi) / mean
-    else:
-        raise ValueError(f"angular must be 'uniform' or 'gauss', got {angular!r}")
-    c, s = np.cos(phi), np.sin(phi)
-    for arr in (t, wt, c, s, factor):
-        arr.setflags(write=False)
     split = None if split_radius is None else float(split_radius)
-    pole = None
-    if spin_pole == "pole":
-        if split is None:
-            raise ValueError("the pole rule needs a fixed split_radius")
-        pole = pole_rule(POLE_RULE["far"], POLE_RULE["near"], POLE_RULE["inner"], POLE_RULE["max_pole"], split)
-    elif spin_pole is not None:
+    rule = _centred_rule(n_radial, n_angular, split, angular)
+    if spin_pole is None:
+        return rule
+    if spin_pole != "pole":
         raise ValueError(f"spin_pole must be 'pole' or None, got {spin_pole!r}")
-    return DiscQuadrature(n_radial, n_angular, t, wt, c, s, mean, factor, angular, split, pole)
+    if split is None:
+        raise ValueError("the pole rule needs a fixed split_radius")
+    return replace(rule, pole=pole_rule(n_radial, split))
+
 
 
 @lru_cache(maxsize=16)

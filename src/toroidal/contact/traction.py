@@ -233,6 +233,9 @@ class PreparedEllipse:
         over the inner disc :math:`u_s < u < 1` of :math:`\ln(\eta/(h\tau_L))` and
         :math:`\tau_L` (shape (n, 11), increasing powers), and the middle of
         :math:`\ln(\eta/(h\tau_L))` per contact, for the compiled kernel's moving nodes.
+    grid_fields : tuple or None
+        For a rule with a spin-pole part: :math:`\tau_L` and :math:`\eta/(h\tau_L)` at the
+        radial nodes of each split of ``quadrature.pole.split_grid``, shape (n, K, n_radial).
     """
 
     semi_axis_x: np.ndarray
@@ -245,6 +248,7 @@ class PreparedEllipse:
     lubricant: object
     backend: str
     pole_fits: tuple | None = None
+    grid_fields: tuple | None = None
 
     @property
     def size(self) -> int:
@@ -282,38 +286,85 @@ class PreparedEllipse:
             parallel = rows.size >= PARALLEL_MIN_BATCH and _KERNEL_THREADS["parallel"]
             if self.quadrature.pole is not None:
                 out = pole_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit, self.stiffness,
-                                              s0, w, rho, wr, self.quadrature, self.pole_fits, parallel=parallel)
+                                              s0, w, self.quadrature, self.grid_fields, self.pole_fits, parallel=parallel)
             else:
                 out = prepared_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit,
                                                   self.stiffness, s0, w, rho, wr, self.quadrature, parallel=parallel)
             return EllipseIntegrals(*out)
-        out = self._numpy_integrals(rows, s0, w, rho, wr)
         if self.quadrature.pole is not None:
-            pole = self._pole_states(rows, s0, w)
-            if pole.any():
-                out[:, pole] = self._numpy_pole_integrals(rows[pole], s0[pole], w[pole], rho, wr)
-        return EllipseIntegrals(*out)
+            return EllipseIntegrals(*self._numpy_adapted_integrals(rows, s0, w, rho, wr))
+        return EllipseIntegrals(*self._numpy_integrals(rows, s0, w, rho, wr))
 
-    def _pole_states(self, rows, s0, w):
-        """Whether each evaluation's spin pole lies where the pole rule applies."""
-        return (w != 0.0) & (np.abs(s0) < self.quadrature.pole.max_pole * np.abs(w) * self.semi_axis_y[rows])
+    def _numpy_adapted_integrals(self, rows, s0, w, rho, wr):
+        """Numpy twin of the spin-pole adapted rule (:class:`~toroidal.contact.quadrature.PoleRule`):
+        the same choice of rule per state and the same nodes, over both halves of the ellipse."""
+        q = self.quadrature
+        pr = q.pole
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pole = np.where(w != 0.0, s0 / (w * self.semi_axis_y[rows]), np.inf)
+        apole = np.abs(pole)
+        out = np.empty((4, rows.size))
+        inner = apole < pr.max_pole
+        edge = ~inner & (apole < pr.edge_max)
+        far = ~inner & ~edge
+        half = q.cos_angle > 0.0
+        wrad = wr / q.angle_weight
+        main_angles = (q.cos_angle[half], q.sin_angle[half], q.angle_weight * q.angle_factor[half])
+        if inner.any():
+            out[:, inner] = self._numpy_pole_integrals(rows[inner], s0[inner], w[inner], rho, wrad, main_angles)
+        if edge.any():
+            r = rows[edge]
+            best = pr.split_index(apole[edge])
+            sgn = np.copysign(1.0, pole[edge])[:, None, None]
+            nodes_rho = pr.grid_rho[best][:, None, :]
+            xi = nodes_rho * pr.edge_cos[None, :, None]
+            eta = nodes_rho * (sgn * pr.edge_sin[None, :, None])
+            weight = pr.grid_weight[best][:, None, :] * pr.edge_weight[None, :, None]
+            tl = self.grid_fields[0][r, best][:, None, :]
+            kk = self.grid_fields[1][r, best][:, None, :]
+            out[:, edge] = self._numpy_nodes(r, s0[edge], w[edge], xi, eta, tl, kk, weight)
+        if far.any():
+            r = rows[far]
+            xi = rho[None, None, :] * pr.far_cos[None, :, None]
+            eta = rho[None, None, :] * pr.far_sin[None, :, None]
+            weight = wrad[None, None, :] * pr.far_weight[None, :, None]
+            out[:, far] = self._numpy_nodes(r, s0[far], w[far], xi, eta, self.stress_limit[r, None, :],
+                                            self.stiffness[r, None, :], weight)
+        return out
 
-    def _numpy_pole_integrals(self, rows, s0, w, rho, wr):
-        """Numpy twin of the spin-pole rule: outer ring on the fixed nodes, inner disc on rays
-        from the pole, the whole ellipse (both halves), exact fields at the moving nodes."""
+    def _numpy_nodes(self, rows, s0, w, xi, eta, tau_l, stiff, weight):
+        """Integrals over nodes (xi, eta) of the half xi > 0 with weights summing to its area,
+        and their mirror images xi -> -xi; arrays broadcast to (n, ...)."""
+        n = rows.size
+        shape = np.broadcast_shapes(xi.shape, eta.shape, tau_l.shape, stiff.shape, weight.shape, (n, 1, 1))
+        xi, eta, tau_l, stiff, weight = (np.broadcast_to(v, shape).reshape(n, -1) for v in (xi, eta, tau_l, stiff, weight))
+        a = self.semi_axis_x[rows, None]
+        b = self.semi_axis_y[rows, None]
+        total = np.zeros((4, n))
+        for mirror in (1.0, -1.0):
+            x = mirror * a * xi
+            y = b * eta
+            vx = s0[:, None] - w[:, None] * y
+            vy = w[:, None] * x
+            speed = np.sqrt(vx * vx + vy * vy)
+            tau = -tau_l * np.expm1(-stiff * speed)
+            total[3] += np.sum(tau * speed * weight, axis=1)
+            g = tau / np.maximum(speed, 1e-300) * weight  # tau / |dv| -> finite; tau == 0 where |dv| == 0
+            total[0] += np.sum(g * vx, axis=1)
+            total[1] += np.sum(g * vy, axis=1)
+            total[2] += np.sum(g * (x * vy - y * vx), axis=1)
+        return total * (self.semi_axis_x[rows] * self.semi_axis_y[rows])
+
+    def _numpy_pole_integrals(self, rows, s0, w, rho, wrad, main_angles):
+        """Pole well inside: the outer ring on the centred rule's fixed nodes, the inner disc on
+        rays from the pole with the exact fields at the moving nodes."""
         q = self.quadrature
         pr = q.pole
         n_outer = q.n_radial // 2
-        a = self.semi_axis_x[rows, None]
-        b = self.semi_axis_y[rows, None]
-        s0c, wc = s0[:, None], w[:, None]
-        # outer ring: the centred rule's nodes j < n_outer
-        xs = [(a * rho[:n_outer]) [:, :, None] * q.cos_angle]
-        ys = [(b * rho[:n_outer])[:, :, None] * q.sin_angle]
-        tl = [np.broadcast_to(self.stress_limit[rows, :n_outer, None], xs[0].shape)]
-        kk = [np.broadcast_to(self.stiffness[rows, :n_outer, None], xs[0].shape)]
-        wt = [np.broadcast_to((wr[:n_outer, None] * q.angle_factor)[None], xs[0].shape)]
-        # inner disc: rays from the pole (0, pole) on x > 0 and their mirror images
+        c, s, wphi = main_angles
+        ring = self._numpy_nodes(rows, s0, w, rho[None, None, :n_outer] * c[None, :, None],
+                                 rho[None, None, :n_outer] * s[None, :, None], self.stress_limit[rows, None, :n_outer],
+                                 self.stiffness[rows, None, :n_outer], wrad[None, None, :n_outer] * wphi[None, :, None])
         pole = (s0 / (w * self.semi_axis_y[rows]))[:, None, None]
         c = pr.ray_cos[None, :, None]
         s = np.copysign(1.0, pole) * pr.ray_sin[None, :, None]  # -0.0 too (exact symmetry in w)
@@ -325,55 +376,7 @@ class PreparedEllipse:
         p = self.max_pressure[rows, None, None] * u
         tau_l = self.lubricant.limiting_shear_stress(p)
         stiff = self.lubricant.viscosity(p) / (self.film_thickness[rows, None, None] * tau_l)
-        for mirror in (1.0, -1.0):
-            xs.append(mirror * a[:, :, None] * xi)
-            ys.append(b[:, :, None] * eta)
-            tl.append(tau_l)
-            kk.append(stiff)
-            wt.append(np.broadcast_to(weight, xi.shape))
-        n = rows.size
-        x, y, tau_l, stiff, weight = (np.concatenate([v.reshape(n, -1) for v in arr], axis=1) for arr in (xs, ys, tl, kk, wt))
-        vx = s0c - wc * y
-        vy = wc * x
-        speed = np.sqrt(vx * vx + vy * vy)
-        tau = -tau_l * np.expm1(-stiff * speed)
-        diss = np.sum(tau * speed * weight, axis=1)
-        g = tau / np.maximum(speed, 1e-300) * weight
-        area = self.semi_axis_x[rows] * self.semi_axis_y[rows]
-        return np.stack([np.sum(g * vx, axis=1) * area, np.sum(g * vy, axis=1) * area,
-                         np.sum(g * (x * vy - y * vx), axis=1) * area, diss * area])
-
-    def _numpy_integrals(self, rows, s0_all, w_all, rho, wr):
-        q = self.quadrature
-        n = rows.size
-        out = np.empty((4, n))
-        step = max(1, _CHUNK_VALUES // q.size)
-        cos_phi, sin_phi = q.cos_angle, q.sin_angle
-        for start in range(0, n, step):
-            sl = slice(start, min(n, start + step))
-            r = rows[sl]
-            a = self.semi_axis_x[r, None, None]
-            b = self.semi_axis_y[r, None, None]
-            s0 = s0_all[sl, None, None]
-            w = w_all[sl, None, None]
-            x = (a * rho[:, None]) * cos_phi
-            y = (b * rho[:, None]) * sin_phi
-            vx = s0 - w * y
-            vy = w * x
-            speed = np.sqrt(vx * vx + vy * vy)
-            tau = np.expm1(-self.stiffness[r, :, None] * speed)
-            tau *= -self.stress_limit[r, :, None]
-            tau *= q.angle_factor
-            dissipation = np.einsum("nij,nij,i->n", tau, speed, wr)
-            np.maximum(speed, 1e-300, out=speed)  # tau / |dv| -> finite; tau == 0 where |dv| == 0
-            tau /= speed
-            tau *= wr[:, None]
-            area = self.semi_axis_x[r] * self.semi_axis_y[r]
-            out[0, sl] = np.einsum("nij,nij->n", tau, vx) * area
-            out[1, sl] = np.einsum("nij,nij->n", tau, vy) * area
-            out[2, sl] = np.einsum("nij,nij->n", tau, x * vy - y * vx) * area
-            out[3, sl] = dissipation * area
-        return out
+        return ring + self._numpy_nodes(rows, s0, w, xi, eta, tau_l, stiff, weight)
 
 
 def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubricant, quadrature=None, backend=None) -> PreparedEllipse:
@@ -405,8 +408,14 @@ def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubr
     p = p0[:, None] * u
     tau_l = np.ascontiguousarray(lubricant.limiting_shear_stress(p), dtype=float)
     stiffness = np.ascontiguousarray(lubricant.viscosity(p) / (h[:, None] * tau_l), dtype=float)
-    fits = _pole_fits(p0, h, lubricant, q) if q.pole is not None else None
-    return PreparedEllipse(a, b, p0, h, tau_l, stiffness, q, lubricant, _check_backend(backend), fits)
+    fits = grid = None
+    if q.pole is not None:
+        fits = _pole_fits(p0, h, lubricant, q)
+        pg = p0[:, None, None] * q.pole.grid_u
+        tl_g = lubricant.limiting_shear_stress(pg)
+        grid = (np.ascontiguousarray(tl_g, dtype=float),
+                np.ascontiguousarray(lubricant.viscosity(pg) / (h[:, None, None] * tl_g), dtype=float))
+    return PreparedEllipse(a, b, p0, h, tau_l, stiffness, q, lubricant, _check_backend(backend), fits, grid)
 
 
 #: Degree of the inner-disc fits of the spin-pole rule (the compiled kernel's ``_poly10``).

@@ -252,38 +252,40 @@ def _poly10(c, i, v):  # pragma: no cover - compiled
 
 
 @njit(inline="always", fastmath=True)
-def _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
-              fit_centre, fit_half, lnk_c, lnk_mid, tl_c, scratch, out):  # pragma: no cover - compiled
-    sq = s0[q]
-    wq = w[q]
-    pole = sq / (wq * b[i])
-    sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+def _centred_sum(sq, wq, ai, bi, tlrow, krow, rho, wrad, nj, cphi, sphi, wphi):  # pragma: no cover - compiled
+    """Sums of the integrand over a centred product rule: radial nodes j < nj, angles m."""
     fx = 0.0
     mn = 0.0
     diss = 0.0
-    # outer ring: the centred rule's fixed nodes j < n_outer
     for m in range(cphi.shape[0]):
-        ac = a[i] * cphi[m]
-        bs = b[i] * sphi[m]
+        ac = ai * cphi[m]
+        bs = bi * sphi[m]
         fxm = 0.0
         mnm = 0.0
         dm = 0.0
-        for j in range(n_outer):
+        for j in range(nj):
             x = ac * rho[j]
             y = bs * rho[j]
             vx = sq - wq * y
             vy = wq * x
             sp = math.sqrt(vx * vx + vy * vy)
-            tau = tl[i, j] * _one_minus_exp_neg(k[i, j] * sp)
-            dm += tau * sp * wr[j]
-            g = tau / max(sp, 1e-300) * wr[j]
+            tau = tlrow[j] * _one_minus_exp_neg(krow[j] * sp)
+            dm += tau * sp * wrad[j]
+            # tau / sp is finite as sp -> 0 (Newtonian limit); where sp == 0 exactly, tau == 0
+            g = tau / max(sp, 1e-300) * wrad[j]
             fxm += g * vx
             mnm += g * (x * vy - y * vx)
-        fx += fphi[m] * fxm
-        mn += fphi[m] * mnm
-        diss += fphi[m] * dm
-    # inner disc: rays from the pole (0, pole) to the circle rho = split; node positions and
-    # weights first (scratch rows of the caller), then the integrand over the flat nodes
+        fx += wphi[m] * fxm
+        mn += wphi[m] * mnm
+        diss += wphi[m] * dm
+    return fx, mn, diss
+
+
+@njit(inline="always", fastmath=True)
+def _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i,
+              scratch):  # pragma: no cover - compiled
+    """Sums over the rays from the pole (0, pole) to the circle rho = split (both halves)."""
+    # node positions and weights first (scratch rows), then the integrand over the flat nodes
     nt = ti.shape[0]
     nr = rc.shape[0]
     for r in range(nr):
@@ -298,9 +300,9 @@ def _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, 
             scratch[2, node] = 2.0 * rw[r] * wi[jt] * ds * d  # the half x > 0, doubled
     kmid = math.exp(lnk_mid[i])
     mid = lnk_mid[i]
-    fxi = 0.0
-    mni = 0.0
-    di = 0.0
+    fx = 0.0
+    mn = 0.0
+    diss = 0.0
     for node in range(nr * nt):
         xi = scratch[0, node]
         eta = scratch[1, node]
@@ -309,69 +311,106 @@ def _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, 
         v = (u - fit_centre) / fit_half
         kk = kmid * _exp_bounded(_poly10(lnk_c, i, v) - mid)
         tli = _poly10(tl_c, i, v)
-        x = a[i] * xi
-        y = b[i] * eta
+        x = ai * xi
+        y = bi * eta
         vx = sq - wq * y
         vy = wq * x
         sp = math.sqrt(vx * vx + vy * vy)
         tau = tli * _one_minus_exp_neg(kk * sp)
-        di += tau * sp * wgt
+        diss += tau * sp * wgt
         g = tau / max(sp, 1e-300) * wgt
-        fxi += g * vx
-        mni += g * (x * vy - y * vx)
-    fx += fxi
-    mn += mni
-    diss += di
-    area = a[i] * b[i]
+        fx += g * vx
+        mn += g * (x * vy - y * vx)
+    return fx, mn, diss
+
+
+@njit(fastmath=True)
+def _adapted_one(q, i, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi, split,
+                 max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es, ew, fc, fs, fw,
+                 scratch, esin, out):  # pragma: no cover - compiled
+    sq = s0[q]
+    wq = w[q]
+    ai = a[i]
+    bi = b[i]
+    if wq != 0.0:
+        pole = sq / (wq * bi)
+    else:
+        pole = math.inf
+    apole = abs(pole)
+    sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+    if apole < max_pole:  # rays in the inner disc, the centred rule's nodes in the outer ring
+        fx, mn, diss = _centred_sum(sq, wq, ai, bi, tl[i], k[i], rho, wrad, n_outer, cphi, sphi, wphi)
+        fr, mr, dr = _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c,
+                               lnk_mid, tl_c, i, scratch)
+        fx += fr
+        mn += mr
+        diss += dr
+    elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
+        target = min(apole, grid[grid.shape[0] - 1])
+        best = 0
+        for g in range(1, grid.shape[0]):
+            if abs(grid[g] - target) < abs(grid[best] - target):
+                best = g
+        for m in range(es.shape[0]):
+            esin[m] = sgn * es[m]
+        fx, mn, diss = _centred_sum(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], grho.shape[1],
+                                    ec, esin, ew)
+    else:  # pole well outside: fewer angles
+        fx, mn, diss = _centred_sum(sq, wq, ai, bi, tl[i], k[i], rho, wrad, rho.shape[0], fc, fs, fw)
+    area = ai * bi
     out[0, q] = fx * area
-    out[1, q] = 0.0
+    out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
     out[2, q] = mn * area
     out[3, q] = diss * area
 
 
 @njit(cache=True, fastmath=True)
-def _pole_serial(rows, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
-                 max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out):  # pragma: no cover - compiled
+def _adapted_serial(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi,
+                    split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es, ew,
+                    fc, fs, fw, out):  # pragma: no cover - compiled
     scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
+    esin = np.empty(es.shape[0])
     for q in range(rows.shape[0]):
-        i = rows[q]
-        if w[q] != 0.0 and abs(s0[q]) < max_pole * abs(w[q]) * b[i]:
-            _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
-                      fit_centre, fit_half, lnk_c, lnk_mid, tl_c, scratch, out)
-        else:
-            _prepared_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, out)
+        _adapted_one(q, rows[q], a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
+                     wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec,
+                     es, ew, fc, fs, fw, scratch, esin, out)
 
 
 @njit(cache=True, fastmath=True, parallel=True)
-def _pole_parallel(rows, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
-                   max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, out):  # pragma: no cover - compiled
+def _adapted_parallel(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi,
+                      split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es,
+                      ew, fc, fs, fw, out):  # pragma: no cover - compiled
     for q in prange(rows.shape[0]):
-        i = rows[q]
         scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
-        if w[q] != 0.0 and abs(s0[q]) < max_pole * abs(w[q]) * b[i]:
-            _pole_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, n_outer, rc, rsn, rw, ti, wi, split,
-                      fit_centre, fit_half, lnk_c, lnk_mid, tl_c, scratch, out)
-        else:
-            _prepared_one(q, i, a, b, tl, k, s0, w, rho, wr, cphi, sphi, fphi, out)
+        esin = np.empty(es.shape[0])
+        _adapted_one(q, rows[q], a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
+                     wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec,
+                     es, ew, fc, fs, fw, scratch, esin, out)
 
 
-def pole_integrals_compiled(rows, a, b, tl, k, s0, w, rho, wr, quadrature, fits, parallel=False) -> np.ndarray:
-    """Compiled kernel of prepared contacts with the spin-pole rule; returns shape (4, n).
+def pole_integrals_compiled(rows, a, b, tl, k, s0, w, quadrature, grid_fields, fits, parallel=False) -> np.ndarray:
+    """Compiled kernel of prepared contacts with the spin-pole adapted rule; returns shape (4, n).
 
-    ``fits`` = (fit_centre, fit_half, lnk_coef, lnk_mid, tl_coef) of the inner disc, as built by
-    :func:`toroidal.contact.traction.prepare_ellipse`.
+    ``grid_fields`` = (tau_L, eta / (h tau_L)) at the near-edge rules' radial nodes, shape
+    (n_geometries, K, n_radial); ``fits`` = (fit_centre, fit_half, lnk_coef, lnk_mid, tl_coef)
+    of the inner disc, as built by :func:`toroidal.contact.traction.prepare_ellipse`.
     """
     half = quadrature.cos_angle > 0.0
     if 2 * np.count_nonzero(half) != quadrature.n_angular:
         raise ValueError("the angular rule must pair its nodes under x -> -x")
     pr = quadrature.pole
+    _, rho, wr = quadrature.fixed_radial_rule()
     out = np.empty((4, rows.shape[0]))
-    kernel = _pole_parallel if parallel else _pole_serial
+    kernel = _adapted_parallel if parallel else _adapted_serial
     fit_centre, fit_half, lnk_c, lnk_mid, tl_c = fits
-    kernel(rows, a, b, tl, k, s0, w, rho, 2.0 * wr,
+    tlg, kg = grid_fields
+    kernel(rows, a, b, tl, k, tlg, kg, s0, w, rho, wr / quadrature.angle_weight,
            np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
-           np.ascontiguousarray(quadrature.angle_factor[half]), quadrature.n_radial // 2,
+           np.ascontiguousarray(2.0 * quadrature.angle_weight * quadrature.angle_factor[half]), quadrature.n_radial // 2,
            np.asarray(pr.ray_cos), np.asarray(pr.ray_sin), np.asarray(pr.ray_weight), np.asarray(pr.inner_t),
            np.asarray(pr.inner_w), float(quadrature.split_radius), float(pr.max_pole),
-           float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, out)
+           float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, float(pr.edge_max), np.asarray(pr.split_grid),
+           np.asarray(pr.grid_rho), np.asarray(pr.grid_weight), np.asarray(pr.edge_cos), np.asarray(pr.edge_sin),
+           2.0 * np.asarray(pr.edge_weight), np.asarray(pr.far_cos), np.asarray(pr.far_sin), 2.0 * np.asarray(pr.far_weight),
+           out)
     return out
