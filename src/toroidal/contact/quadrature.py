@@ -15,7 +15,7 @@ odd integrands (the lateral force at zero side slip) vanish to rounding.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -109,7 +109,13 @@ class DiscQuadrature:
         """
         if self.split_radius is None:
             raise ValueError("the rule splits at the spin pole: its radial nodes depend on the state")
+        return self._fixed_radial
+
+    @cached_property
+    def _fixed_radial(self):
         u, rho, w = self.radial_rule(np.array([self.split_radius]))
+        for arr in (u[0], rho[0], w[0]):
+            arr.setflags(write=False)
         return u[0], rho[0], w[0]
 
     def radial_rule(self, split_radius):

@@ -422,6 +422,13 @@ def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubr
 FIT_DEGREE = 10
 
 
+def _cheb_to_powers(v):
+    """Matrix mapping values at the points ``v`` to the coefficients of the interpolating
+    polynomial in powers of v (degree ``v.size - 1``; at Chebyshev points of [-1, 1] the
+    Vandermonde matrix of degree 10 is well conditioned, ~1e3)."""
+    return np.linalg.inv(np.polynomial.polynomial.polyvander(v, v.size - 1))
+
+
 def _pole_fits(p0, h, lubricant, quadrature):
     """Polynomial fits of ln(eta/(h tau_L)) and tau_L in u over the inner disc (see PreparedEllipse).
 
@@ -429,18 +436,15 @@ def _pole_fits(p0, h, lubricant, quadrature):
     v in [-1, 1]; for the Roelands viscosity the fit error is ~1e-11 (its singularity
     p = -p_R lies far from [u_s, 1]); the limiting stress (linear in p) is exact.
     """
-    from numpy.polynomial import chebyshev
-
     u_s = float(np.sqrt(1.0 - quadrature.split_radius**2))
     centre, half = 0.5 * (1.0 + u_s), 0.5 * (1.0 - u_s)
     v = np.cos(np.pi * (np.arange(FIT_DEGREE + 1) + 0.5) / (FIT_DEGREE + 1))
     p = p0[:, None] * (centre + half * v)
     tau_l = lubricant.limiting_shear_stress(p)
     lnk = np.log(lubricant.viscosity(p) / (h[:, None] * tau_l))
-    coefs = []
-    for field in (lnk, tau_l):
-        cheb = chebyshev.chebfit(v, field.T, FIT_DEGREE)  # shape (degree + 1, n)
-        coefs.append(np.ascontiguousarray(np.stack([chebyshev.cheb2poly(c) for c in cheb.T]), dtype=float))
+    # values at the Chebyshev points -> coefficients of powers of v (a linear map)
+    to_powers = _cheb_to_powers(v)
+    coefs = [np.ascontiguousarray(field @ to_powers.T, dtype=float) for field in (lnk, tau_l)]
     lnk_mid = np.ascontiguousarray(0.5 * (lnk.max(axis=1) + lnk.min(axis=1)))
     return centre, half, coefs[0], lnk_mid, coefs[1]
 

@@ -388,6 +388,29 @@ def _adapted_parallel(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, 
                      es, ew, fc, fs, fw, scratch, esin, out)
 
 
+def _rule_arguments(quadrature):
+    """The kernel's arguments that depend only on the rule (built once per rule, see below)."""
+    half = quadrature.cos_angle > 0.0
+    if 2 * np.count_nonzero(half) != quadrature.n_angular:
+        raise ValueError("the angular rule must pair its nodes under x -> -x")
+    pr = quadrature.pole
+    _, rho, wr = quadrature.fixed_radial_rule()
+    main = (np.ascontiguousarray(rho), np.ascontiguousarray(wr / quadrature.angle_weight),
+            np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
+            np.ascontiguousarray(2.0 * quadrature.angle_weight * quadrature.angle_factor[half]), quadrature.n_radial // 2,
+            np.asarray(pr.ray_cos), np.asarray(pr.ray_sin), np.asarray(pr.ray_weight), np.asarray(pr.inner_t),
+            np.asarray(pr.inner_w), float(quadrature.split_radius), float(pr.max_pole))
+    edge = (float(pr.edge_max), np.asarray(pr.split_grid), np.ascontiguousarray(pr.grid_rho),
+            np.ascontiguousarray(pr.grid_weight), np.asarray(pr.edge_cos), np.asarray(pr.edge_sin),
+            2.0 * np.asarray(pr.edge_weight), np.asarray(pr.far_cos), np.asarray(pr.far_sin),
+            2.0 * np.asarray(pr.far_weight))
+    return main, edge
+
+
+#: Kernel arguments per rule (rules are cached by toroidal.contact.quadrature.disc_quadrature).
+_RULE_ARGUMENTS: dict = {}
+
+
 def pole_integrals_compiled(rows, a, b, tl, k, s0, w, quadrature, grid_fields, fits, parallel=False) -> np.ndarray:
     """Compiled kernel of prepared contacts with the spin-pole adapted rule; returns shape (4, n).
 
@@ -395,22 +418,14 @@ def pole_integrals_compiled(rows, a, b, tl, k, s0, w, quadrature, grid_fields, f
     (n_geometries, K, n_radial); ``fits`` = (fit_centre, fit_half, lnk_coef, lnk_mid, tl_coef)
     of the inner disc, as built by :func:`toroidal.contact.traction.prepare_ellipse`.
     """
-    half = quadrature.cos_angle > 0.0
-    if 2 * np.count_nonzero(half) != quadrature.n_angular:
-        raise ValueError("the angular rule must pair its nodes under x -> -x")
-    pr = quadrature.pole
-    _, rho, wr = quadrature.fixed_radial_rule()
+    key = id(quadrature)
+    cached = _RULE_ARGUMENTS.get(key)
+    if cached is None or cached[0] is not quadrature:
+        cached = _RULE_ARGUMENTS[key] = (quadrature, *_rule_arguments(quadrature))
+    _, main, edge = cached
     out = np.empty((4, rows.shape[0]))
     kernel = _adapted_parallel if parallel else _adapted_serial
     fit_centre, fit_half, lnk_c, lnk_mid, tl_c = fits
     tlg, kg = grid_fields
-    kernel(rows, a, b, tl, k, tlg, kg, s0, w, rho, wr / quadrature.angle_weight,
-           np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
-           np.ascontiguousarray(2.0 * quadrature.angle_weight * quadrature.angle_factor[half]), quadrature.n_radial // 2,
-           np.asarray(pr.ray_cos), np.asarray(pr.ray_sin), np.asarray(pr.ray_weight), np.asarray(pr.inner_t),
-           np.asarray(pr.inner_w), float(quadrature.split_radius), float(pr.max_pole),
-           float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, float(pr.edge_max), np.asarray(pr.split_grid),
-           np.asarray(pr.grid_rho), np.asarray(pr.grid_weight), np.asarray(pr.edge_cos), np.asarray(pr.edge_sin),
-           2.0 * np.asarray(pr.edge_weight), np.asarray(pr.far_cos), np.asarray(pr.far_sin), 2.0 * np.asarray(pr.far_weight),
-           out)
+    kernel(rows, a, b, tl, k, tlg, kg, s0, w, *main, float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, *edge, out)
     return out
