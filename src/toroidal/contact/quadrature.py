@@ -41,10 +41,10 @@ DEFAULT_DISC_ORDER = (48, 32, 0.8, "uniform", "pole")
 #: (``far`` + ``near`` angles, ``inner`` points along each) where |q| < ``max_pole``; the split
 #: nearest the pole with a one-sided angular rule where |q| < ``edge_max``; fewer angles beyond.
 POLE_RULE = {
-    "far": 16, "near": 6, "inner": 6, "max_pole": 0.65,
-    # near the edge: the split nearest the pole (0.01 apart to 0.8, 0.025 beyond), 8 + 4 angles
-    "edge_max": 1.25, "edge_near": 8, "edge_far": 4,
-    "split_grid": tuple(np.round(np.concatenate([np.arange(0.65, 0.795, 0.01), np.arange(0.8, 0.96, 0.025)]), 4)),
+    "far": 12, "near": 6, "inner": 6, "max_pole": 0.7,
+    # near the edge: 40 radial nodes split at the grid radius nearest the pole, 8 + 4 angles
+    "edge_max": 1.25, "edge_radial": 40, "edge_near": 8, "edge_far": 4,
+    "split_grid": tuple(np.round(np.arange(0.7, 0.96, 0.025), 4)),
     # well outside: 16 uniform angles over the circle
     "far_angular": 16,
 }
@@ -156,8 +156,8 @@ class PoleRule:
       :math:`|\vartheta| < \pi/2`: Gauss–Legendre on the quarter turn facing away from the
       nearer edge (``far`` angles) and the other (``near``), and in :math:`d/d_s`.
     * ``max_pole`` :math:`\le |q| <` ``edge_max`` (pole near the edge): the centred product
-      rule split at the radius of ``split_grid`` nearest :math:`\min(|q|, \max` grid) — the
-      kink of the integrand at the pole's radius then sits at a segment end — with a
+      rule (``edge_radial`` radial nodes) split at the radius of ``split_grid`` nearest
+      :math:`\min(|q|, \max` grid) — the kink of the integrand at the pole's radius then sits at a segment end — with a
       one-sided Gauss angular rule, ``edge_near`` nodes on the quarter turn towards the
       pole and ``edge_far`` on the other.
     * :math:`|q| \ge` ``edge_max`` (pole well outside): the centred rule with
@@ -178,7 +178,7 @@ class PoleRule:
         Gauss–Legendre rule on [0, 1] along each ray. [-]
     split_grid : ndarray, shape (K,)
         Split radii of the near-edge rule. [-]
-    grid_u, grid_rho, grid_weight : ndarray, shape (K, n_radial)
+    grid_u, grid_rho, grid_weight : ndarray, shape (K, edge_radial)
         Radial nodes of each split (as :meth:`DiscQuadrature.radial_rule`, weights of
         :math:`\int f\,u\,du` without the angular weight). [-]
     edge_cos, edge_sin, edge_weight : ndarray
@@ -230,15 +230,15 @@ def _quarter_turns(n_down, n_up):
     return np.concatenate(angles), np.concatenate(weights)
 
 
-def pole_rule(n_radial: int, split_radius: float, spec=None) -> PoleRule:
-    """Build the :class:`PoleRule` of ``spec`` (default :data:`POLE_RULE`) for ``n_radial`` radial nodes."""
+def pole_rule(split_radius: float, spec=None) -> PoleRule:
+    """Build the :class:`PoleRule` of ``spec`` (default :data:`POLE_RULE`) for a centred rule split at ``split_radius``."""
     spec = dict(POLE_RULE if spec is None else spec)
     if not 0.0 < spec["max_pole"] < split_radius:
         raise ValueError("max_pole must be in (0, split_radius)")
     th, wth = _quarter_turns(spec["far"], spec["near"])
     t, wt = _gauss01(spec["inner"])
     grid = np.asarray(spec["split_grid"], dtype=float)
-    base = _centred_rule(n_radial, 4, None, "uniform")
+    base = _centred_rule(spec["edge_radial"], 4, None, "uniform")
     u, rho, w = base.radial_rule(grid)
     w = w / base.angle_weight
     the, whe = _quarter_turns(spec["edge_far"], spec["edge_near"])
@@ -333,7 +333,7 @@ def disc_quadrature(
         raise ValueError(f"spin_pole must be 'pole' or None, got {spin_pole!r}")
     if split is None:
         raise ValueError("the pole rule needs a fixed split_radius")
-    return replace(rule, pole=pole_rule(n_radial, split))
+    return replace(rule, pole=pole_rule(split))
 
 
 
