@@ -325,45 +325,33 @@ def _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre,
 
 
 @njit(fastmath=True)
-def _adapted_one(q, i, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi, split,
-                 max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es, ew, fc, fs, fw,
-                 scratch, esin, out):  # pragma: no cover - compiled
-    sq = s0[q]
-    wq = w[q]
-    ai = a[i]
-    bi = b[i]
-    if wq != 0.0:
-        pole = sq / (wq * bi)
-    else:
-        pole = math.inf
-    apole = abs(pole)
-    sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
-    if apole < max_pole:  # rays in the inner disc, the centred rule's nodes in the outer ring
-        fx, mn, diss = _centred_sum(sq, wq, ai, bi, tl[i], k[i], rho, wrad, n_outer, cphi, sphi, wphi)
-        fr, mr, dr = _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c,
-                               lnk_mid, tl_c, i, scratch)
-        fx += fr
-        mn += mr
-        diss += dr
-    elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
-        target = min(apole, grid[grid.shape[0] - 1])
-        best = 0
-        for g in range(1, grid.shape[0]):
-            if abs(grid[g] - target) < abs(grid[best] - target):
-                best = g
-        for m in range(es.shape[0]):
-            esin[m] = sgn * es[m]
-        fx, mn, diss = _centred_sum(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], grho.shape[1],
-                                    ec, esin, ew)
-    else:  # pole well outside: fewer angles
-        fx, mn, diss = _centred_sum(sq, wq, ai, bi, tl[i], k[i], rho, wrad, rho.shape[0], fc, fs, fw)
-    area = ai * bi
-    out[0, q] = fx * area
-    out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
-    out[2, q] = mn * area
-    out[3, q] = diss * area
+def _pole_state(sq, wq, ai, bi, pole, sgn, tlrow, krow, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi, split,
+                fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch):  # pragma: no cover - compiled
+    """Pole well inside: rays in the inner disc, the centred rule's nodes in the outer ring."""
+    fx, mn, diss = _centred_sum(sq, wq, ai, bi, tlrow, krow, rho, wrad, n_outer, cphi, sphi, wphi)
+    fr, mr, dr = _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c,
+                           lnk_mid, tl_c, i, scratch)
+    return fx + fr, mn + mr, diss + dr
 
 
+@njit(fastmath=True)
+def _centred_state(sq, wq, ai, bi, tlrow, krow, rho, wrad, cphi, sphi, wphi):  # pragma: no cover - compiled
+    """A centred product rule over all its radial nodes (one compiled copy per call site)."""
+    return _centred_sum(sq, wq, ai, bi, tlrow, krow, rho, wrad, rho.shape[0], cphi, sphi, wphi)
+
+
+@njit(inline="always")
+def _nearest(grid, target):  # pragma: no cover - compiled
+    best = 0
+    for g in range(1, grid.shape[0]):
+        if abs(grid[g] - target) < abs(grid[best] - target):
+            best = g
+    return best
+
+
+# The loop bodies below dispatch each state to its rule; the rules are separate compiled
+# functions with few arguments (a call with the ~40 arrays of the whole kernel costs more than
+# a far-class state's integral).
 @njit(cache=True, fastmath=True)
 def _adapted_serial(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi,
                     split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es, ew,
@@ -371,9 +359,29 @@ def _adapted_serial(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wp
     scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
     esin = np.empty(es.shape[0])
     for q in range(rows.shape[0]):
-        _adapted_one(q, rows[q], a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
-                     wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec,
-                     es, ew, fc, fs, fw, scratch, esin, out)
+        i = rows[q]
+        sq = s0[q]
+        wq = w[q]
+        ai = a[i]
+        bi = b[i]
+        pole = sq / (wq * bi) if wq != 0.0 else math.inf
+        apole = abs(pole)
+        sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+        if apole < max_pole:  # rays in the inner disc, the centred rule's nodes in the outer ring
+            fx, mn, diss = _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc,
+                                       rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
+        elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
+            best = _nearest(grid, min(apole, grid[grid.shape[0] - 1]))
+            for m in range(es.shape[0]):
+                esin[m] = sgn * es[m]
+            fx, mn, diss = _centred_state(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], ec, esin, ew)
+        else:  # pole well outside: fewer angles
+            fx, mn, diss = _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)
+        area = ai * bi
+        out[0, q] = fx * area
+        out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
+        out[2, q] = mn * area
+        out[3, q] = diss * area
 
 
 @njit(cache=True, fastmath=True, parallel=True)
@@ -383,9 +391,29 @@ def _adapted_parallel(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, 
     for q in prange(rows.shape[0]):
         scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
         esin = np.empty(es.shape[0])
-        _adapted_one(q, rows[q], a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
-                     wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec,
-                     es, ew, fc, fs, fw, scratch, esin, out)
+        i = rows[q]
+        sq = s0[q]
+        wq = w[q]
+        ai = a[i]
+        bi = b[i]
+        pole = sq / (wq * bi) if wq != 0.0 else math.inf
+        apole = abs(pole)
+        sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+        if apole < max_pole:  # rays in the inner disc, the centred rule's nodes in the outer ring
+            fx, mn, diss = _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc,
+                                       rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
+        elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
+            best = _nearest(grid, min(apole, grid[grid.shape[0] - 1]))
+            for m in range(es.shape[0]):
+                esin[m] = sgn * es[m]
+            fx, mn, diss = _centred_state(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], ec, esin, ew)
+        else:  # pole well outside: fewer angles
+            fx, mn, diss = _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)
+        area = ai * bi
+        out[0, q] = fx * area
+        out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
+        out[2, q] = mn * area
+        out[3, q] = diss * area
 
 
 def _rule_arguments(quadrature):
