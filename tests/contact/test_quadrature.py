@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from toroidal.contact.quadrature import DEFAULT_DISC_ORDER
+from toroidal.contact.quadrature import DEFAULT_DISC_ORDER, disc_quadrature
 from toroidal.contact.reference import moment_capacity, traction_capacity
 from toroidal.contact.traction import ellipse_integrals
 from toroidal.rheology.fluids import TABLE1_FLUID
@@ -33,19 +33,13 @@ ROWS = load_covering_set()
 KEYS = ("a_m", "b_m", "p_max_pa", "h_m", "sliding_speed_mps", "spin_speed_rad_s")
 
 #: The issue's accuracy targets, met by the default rule on the covering set (measured
-#: 5.6e-5 for nu): |delta nu| <= 1e-4; t_out in the same units (measured 3.7e-7).
+#: 5.0e-5 for nu): |delta nu| <= 1e-4; t_out in the same units (measured 1.9e-7).
 NU_TOL = 1e-4
 T_OUT_TOL = 1e-6
-#: The default rule's measured contact errors on the covering set, with ~20 % margin
-#: (docs/quadrature.md, table 1): force 3.8e-4 of the capacity, moment 7.0e-4 of the moment
-#: capacity, dissipation 3.8e-5. The largest errors sit at states whose spin pole lies near
-#: the contact edge (0.65 < |q| < 1.1), where neither the pole rule nor the centred rule is
-#: used at its best; the issue's target of 1e-4 of capacity is met everywhere else (below).
-FORCE_TOL, MOMENT_TOL, DISSIPATION_TOL = 4.6e-4, 8.4e-4, 5e-5
-#: The issue's force target (1e-4 of the capacity), met by the default rule where the spin
-#: pole is well inside the contact (|q| < 0.65, the pole rule: measured 7.1e-5 force, 5.4e-5
-#: moment) and well outside it (|q| > 1.1: 2.7e-5, 4.2e-5).
-TARGET = 1e-4
+#: The issue's force target, met by the default rule on the covering set: F and M_n within
+#: 1e-4 of their capacities (measured 7.1e-5 and 5.4e-5, docs/quadrature.md); the dissipation
+#: (measured 2.5e-5 of capacity x largest sliding speed) to the same 1e-4.
+FORCE_TOL = MOMENT_TOL = DISSIPATION_TOL = 1e-4
 
 
 def _pole_distance(rows):
@@ -65,8 +59,6 @@ STATES = _states()
 @pytest.mark.parametrize("row", STATES, ids=[r["name"] for r in STATES])
 @pytest.mark.parametrize("order", [DEFAULT_DISC_ORDER, REFERENCE_ORDER], ids=["default", "reference"])
 def test_contact_integrals_against_dblquad(row, order):
-    from toroidal.contact.quadrature import disc_quadrature
-
     args = [float(row[k]) for k in KEYS]
     res = ellipse_integrals(*args, TABLE1_FLUID, disc_quadrature(*order))
     cap = traction_capacity(*args[:3], TABLE1_FLUID)
@@ -86,15 +78,16 @@ def test_covering_set_contact_errors_at_the_default_rule():
     assert err["force"].max() < FORCE_TOL
     assert err["moment"].max() < MOMENT_TOL
     assert err["dissipation"].max() < DISSIPATION_TOL
+    # the covering set exercises each of the three rules (pole inside, near the edge, outside)
     pole = _pole_distance(ROWS)
-    for band in (pole < 0.65, pole > 1.1):  # the pole rule; the centred rule far from the pole
-        assert err["force"][band].max() < TARGET
-        assert err["moment"][band].max() < TARGET
+    pr = disc_quadrature(*DEFAULT_DISC_ORDER).pole
+    assert min(np.sum(pole < pr.max_pole), np.sum((pole >= pr.max_pole) & (pole < pr.edge_max)),
+               np.sum(pole >= pr.edge_max)) > 30
 
 
-def test_pole_rule_beats_the_centred_rule_where_the_pole_is_inside():
-    # the same centred nodes without the pole rule: 1.4e-3 of the capacity at |q| < 0.65
-    pole = _pole_distance(ROWS) < 0.65
+def test_pole_adapted_rule_beats_the_centred_rule_where_the_pole_is_inside_or_near():
+    # the same centred nodes without the adaptation: 1.4e-3 of the capacity at |q| < 1.25
+    pole = _pole_distance(ROWS) < 1.25
     centred = contact_errors(ROWS, DEFAULT_DISC_ORDER[:4])["force"][pole].max()
     assert centred > 10 * contact_errors(ROWS, DEFAULT_DISC_ORDER)["force"][pole].max()
 
@@ -107,12 +100,13 @@ def test_covering_set_efficiency_and_output_torque_at_the_default_rule():
 
 
 def test_reference_rule_is_converged():
-    # the reference rule against one 2.25x finer, on the 12 contact states where the default
-    # rule errs most: its own error is below 2e-5 of the capacity (measured 1.0e-5), 1/70 of
-    # the default rule's error, so the measured errors above are the default rule's.
-    err = contact_errors(ROWS, DEFAULT_DISC_ORDER)["force"]
+    # the reference rule against one 2.25x finer, on the contact states where the default rule
+    # errs most in force and in moment: its own error is below 2e-5 of the capacities
+    # (measured 1.0e-5 force, 1.2e-5 moment), a fifth of the default rule's, so the default
+    # rule's error against the true integrals stays below 1e-4 (7.1e-5 + 1.0e-5, 5.4e-5 + 1.2e-5)
+    err = contact_errors(ROWS, DEFAULT_DISC_ORDER)
     n = len(ROWS)
-    worst = sorted({int(i) % n for i in np.argsort(err)[::-1][:12]})
+    worst = sorted({int(i) % n for key in ("force", "moment") for i in np.argsort(err[key])[::-1][:6]})
     sub = [ROWS[i] for i in worst]
     fine = contact_errors(sub, (384, 192, None))
     assert fine["force"].max() < 2e-5

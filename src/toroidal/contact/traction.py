@@ -295,6 +295,38 @@ class PreparedEllipse:
             return EllipseIntegrals(*self._numpy_adapted_integrals(rows, s0, w, rho, wr))
         return EllipseIntegrals(*self._numpy_integrals(rows, s0, w, rho, wr))
 
+    def _numpy_integrals(self, rows, s0_all, w_all, rho, wr):
+        q = self.quadrature
+        n = rows.size
+        out = np.empty((4, n))
+        step = max(1, _CHUNK_VALUES // q.size)
+        cos_phi, sin_phi = q.cos_angle, q.sin_angle
+        for start in range(0, n, step):
+            sl = slice(start, min(n, start + step))
+            r = rows[sl]
+            a = self.semi_axis_x[r, None, None]
+            b = self.semi_axis_y[r, None, None]
+            s0 = s0_all[sl, None, None]
+            w = w_all[sl, None, None]
+            x = (a * rho[:, None]) * cos_phi
+            y = (b * rho[:, None]) * sin_phi
+            vx = s0 - w * y
+            vy = w * x
+            speed = np.sqrt(vx * vx + vy * vy)
+            tau = np.expm1(-self.stiffness[r, :, None] * speed)
+            tau *= -self.stress_limit[r, :, None]
+            tau *= q.angle_factor
+            dissipation = np.einsum("nij,nij,i->n", tau, speed, wr)
+            np.maximum(speed, 1e-300, out=speed)  # tau / |dv| -> finite; tau == 0 where |dv| == 0
+            tau /= speed
+            tau *= wr[:, None]
+            area = self.semi_axis_x[r] * self.semi_axis_y[r]
+            out[0, sl] = np.einsum("nij,nij->n", tau, vx) * area
+            out[1, sl] = np.einsum("nij,nij->n", tau, vy) * area
+            out[2, sl] = np.einsum("nij,nij->n", tau, x * vy - y * vx) * area
+            out[3, sl] = dissipation * area
+        return out
+
     def _numpy_adapted_integrals(self, rows, s0, w, rho, wr):
         """Numpy twin of the spin-pole adapted rule (:class:`~toroidal.contact.quadrature.PoleRule`):
         the same choice of rule per state and the same nodes, over both halves of the ellipse."""
