@@ -1,9 +1,10 @@
 """Benchmarks of the variator core (issue 12: speed that holds on a busy machine). Prints each figure.
 
-1. The elliptical traction kernel at the default rule over a batch of 10,000 contact states:
-   the compiled kernel of prepared contacts (serial, the default; and with numba's threads,
-   the opt-in), its numpy twin, a bare arithmetic loop over the same nodes (the floor: the
-   same velocity, square root and accumulations without the rheology), the previous default
+1. The elliptical traction kernel at the default rule (spin-pole adapted, docs/quadrature.md)
+   over a batch of 10,000 contact states: the compiled kernel of prepared contacts (serial, the
+   default; and with numba's threads, the opt-in), its numpy twin, a bare arithmetic loop over
+   the centred 48 x 32 nodes (the floor: the same velocity, square root and accumulations
+   without the rheology), the previous default (centred 48 x 32, fixed split), the one before
    (48 x 48 split at the spin pole, fields at every state) and scipy dblquad, all in this run.
 2. Fig. 6 (optimal-efficiency curves, 3 variators x 31 ratios): quiet, then with one and two
    competing CPU-bound processes (a busy loop started here), serial kernel (default) and
@@ -85,20 +86,42 @@ def _spin(stop):  # the competing CPU-bound process
             x += 1
 
 
+def adapted_nodes(q, batch):
+    """Mean number of nodes the adapted rule evaluates per contact state of ``batch``."""
+    pr = q.pole
+    with np.errstate(divide="ignore"):
+        pole = np.abs(batch[4] / (batch[5] * batch[1]))
+    inner = (q.n_angular // 2) * (q.n_radial // 2) + pr.ray_cos.size * pr.inner_t.size
+    edge = pr.grid_rho.shape[1] * pr.edge_cos.size
+    far = q.n_radial * pr.far_cos.size
+    counts = np.where(pole < pr.max_pole, inner, np.where(pole < pr.edge_max, edge, far))
+    return float(counts.mean()), {"inner": float(np.mean(pole < pr.max_pole)), "edge": float(np.mean((pole >= pr.max_pole) & (pole < pr.edge_max)))}
+
+
 def kernel_section(args):
-    q = disc_quadrature()
-    half = q.size // 2
+    q = disc_quadrature(*DEFAULT_DISC_ORDER)
     n = 10_000
     batch = _batch(n)
+    nodes, share = adapted_nodes(q, batch)
     prepared = prepare_ellipse(*batch[:4], TABLE1_FLUID, q, backend="numba")
     prepared_np = prepare_ellipse(*batch[:4], TABLE1_FLUID, q, backend="numpy")
+    prev = disc_quadrature(*DEFAULT_DISC_ORDER[:4])  # the previous default: centred 48 x 32
+    prev_half = prev.size // 2
+    prepared_prev = prepare_ellipse(*batch[:4], TABLE1_FLUID, prev, backend="numba")
     t0 = time.perf_counter()
     prepared.integrals(batch[4][:10], batch[5][:10], np.arange(10))
     print(f"compiled kernel first call (load from numba cache or compile): {time.perf_counter() - t0:.2f} s")
-    _, rho, wr = q.fixed_radial_rule()
-    sel = q.cos_angle > 0
-    cphi, sphi = np.ascontiguousarray(q.cos_angle[sel]), np.ascontiguousarray(q.sin_angle[sel])
+    t0 = time.perf_counter()
+    prepare_ellipse(*batch[:4], TABLE1_FLUID, q, backend="numba")
+    t_prep = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    prepare_ellipse(*batch[:4], TABLE1_FLUID, prev, backend="numba")
+    t_prep_prev = time.perf_counter() - t0
+    _, rho, wr = prev.fixed_radial_rule()
+    sel = prev.cos_angle > 0
+    cphi, sphi = np.ascontiguousarray(prev.cos_angle[sel]), np.ascontiguousarray(prev.sin_angle[sel])
     _bare_loop(batch[0][:10], batch[1][:10], batch[4][:10], batch[5][:10], rho, cphi, sphi, wr)
+    prepared_prev.integrals(batch[4][:10], batch[5][:10], np.arange(10))
     old = disc_quadrature(48, 48, None)
     ellipse_integrals(*(x[:10] for x in batch), TABLE1_FLUID, old, backend="numba")
     parallel_before = set_parallel_kernel(True)
@@ -111,19 +134,22 @@ def kernel_section(args):
         set_parallel_kernel(before)
 
     timings = {
-        "compiled, serial (default)": (lambda: prepared.integrals(batch[4], batch[5]), half),
-        "compiled, numba threads (opt-in)": (parallel, half),
-        "numpy twin": (lambda: prepared_np.integrals(batch[4], batch[5]), q.size),
-        "bare arithmetic loop": (lambda: _bare_loop(batch[0], batch[1], batch[4], batch[5], rho, cphi, sphi, wr), half),
-        "previous default 48x48 split at the pole (compiled, serial)":
+        "compiled, serial (default)": (lambda: prepared.integrals(batch[4], batch[5]), nodes),
+        "compiled, numba threads (opt-in)": (parallel, nodes),
+        "numpy twin": (lambda: prepared_np.integrals(batch[4], batch[5]), 2 * nodes),
+        "bare arithmetic loop (48 x 32 nodes)": (lambda: _bare_loop(batch[0], batch[1], batch[4], batch[5], rho, cphi, sphi, wr),
+                                                 prev_half),
+        "previous default 48 x 32 centred (compiled, serial)": (lambda: prepared_prev.integrals(batch[4], batch[5]), prev_half),
+        "48 x 48 split at the pole (compiled, serial)":
             (lambda: ellipse_integrals(*batch, TABLE1_FLUID, old, backend="numba"), old.size // 2),
     }
     rates = {}
-    print(f"default rule {DEFAULT_DISC_ORDER}: {q.size} nodes, {half} evaluated by the compiled kernel (mirror symmetry)")
-    for label, (fn, nodes) in timings.items():
+    print(f"default rule {DEFAULT_DISC_ORDER}: {nodes:.0f} nodes evaluated per state on average "
+          f"({share['inner']:.0%} pole inside, {share['edge']:.0%} near the edge, the rest outside)")
+    for label, (fn, nn) in timings.items():
         dt = median_time(fn, args.repeat)
         rates[label] = n / dt
-        print(f"  {label:58s} {n / dt / 1e6:6.3f} M contacts/s  {dt / (n * nodes) * 1e9:5.2f} ns/node")
+        print(f"  {label:58s} {n / dt / 1e6:6.3f} M contacts/s  {dt / (n * nn) * 1e9:5.2f} ns/node")
     base = rates["compiled, serial (default)"]
     m = args.dblquad_points
     t = time.perf_counter()
@@ -132,12 +158,17 @@ def kernel_section(args):
         for i in range(m):
             dblquad_ellipse_integrals(*(x[i] for x in batch), TABLE1_FLUID, epsrel=1e-6)
     rate_dbl = m / (time.perf_counter() - t)
+    ns_node = 1e9 / (base * nodes)
+    ns_bare = 1e9 / (rates["bare arithmetic loop (48 x 32 nodes)"] * prev_half)
     print(f"ratios (same run): compiled/numpy {base / rates['numpy twin']:.1f}x; "
-          f"compiled/bare loop {base / rates['bare arithmetic loop']:.2f}x; "
-          f"compiled/previous default {base / rates['previous default 48x48 split at the pole (compiled, serial)']:.1f}x; "
+          f"ns per node compiled/bare loop {ns_node / ns_bare:.2f}x; "
+          f"compiled/previous default 48 x 32 {base / rates['previous default 48 x 32 centred (compiled, serial)']:.2f}x; "
+          f"compiled/48 x 48 pole split {base / rates['48 x 48 split at the pole (compiled, serial)']:.1f}x; "
           f"compiled/dblquad {base / rate_dbl:,.0f}x; threads/serial {rates['compiled, numba threads (opt-in)'] / base:.2f}x")
+    print(f"prepare_ellipse per geometry: {t_prep / n * 1e6:.1f} us (previous default {t_prep_prev / n * 1e6:.1f} us)")
     best = max(base, rates["compiled, numba threads (opt-in)"])
-    print(f"target >= 1 M contact evaluations/s on 2 cores: {best / 1e6:.2f} M/s -> {'met' if best >= 1e6 else 'NOT met'}")
+    print(f"target >= 1 M contact evaluations/s on 2 cores: serial {base / 1e6:.2f} M/s, best {best / 1e6:.2f} M/s -> "
+          f"{'met' if best >= 1e6 else 'NOT met'}")
 
 
 def fig6(parallel):

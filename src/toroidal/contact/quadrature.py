@@ -14,6 +14,7 @@ odd integrands (the lateral force at zero side slip) vanish to rounding.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, replace
 from functools import cached_property, lru_cache
 
@@ -186,6 +187,16 @@ class PoleRule:
         :math:`\pi`. [-], [-], [rad]
     far_cos, far_sin, far_weight : ndarray
         Uniform angles on the half :math:`\xi > 0`, weights summing to :math:`\pi`. [-]
+    table_u : ndarray, shape (m,)
+        Pressure factors at which :func:`~toroidal.contact.traction.prepare_ellipse`
+        evaluates the fields exactly: 12 Chebyshev points on each of [0, 0.1], [0.1, 0.3],
+        [0.3, 0.6], [0.6, 1]. [-]
+    grid_piece, grid_interp : ndarray, shapes (K * edge_radial,) and (K * edge_radial, 12)
+        Piecewise Lagrange interpolation from ``table_u`` to ``grid_u`` (flattened): the
+        first table point of each node's piece, and the interpolation weights of the piece's
+        12 points. The fields at the near-edge rules' nodes come from the table (ln viscosity
+        is analytic in u with its nearest singularity at :math:`u = -p_R/p_{max}`, so each
+        piece interpolates it to ~1e-9 relative). [-]
     """
 
     max_pole: float
@@ -205,6 +216,9 @@ class PoleRule:
     far_cos: np.ndarray
     far_sin: np.ndarray
     far_weight: np.ndarray
+    table_u: np.ndarray
+    grid_piece: np.ndarray
+    grid_interp: np.ndarray
 
     @property
     def size(self) -> int:
@@ -230,6 +244,35 @@ def _quarter_turns(n_down, n_up):
     return np.concatenate(angles), np.concatenate(weights)
 
 
+#: Pieces of [0, 1] in u and points per piece of the exact field table of the near-edge rules.
+_TABLE_PIECES = (0.0, 0.1, 0.3, 0.6, 1.0)
+_TABLE_POINTS = 12
+
+
+def _piecewise_interpolation(targets):
+    """Table nodes (Chebyshev points per piece), and for each target the first table index of
+    its piece and the interpolation weights of the piece's points."""
+    k = np.arange(_TABLE_POINTS)
+    x = np.cos(np.pi * (k + 0.5) / _TABLE_POINTS)  # Chebyshev points of the first kind, in (-1, 1)
+    bary = (-1.0) ** k * np.sin(np.pi * (k + 0.5) / _TABLE_POINTS)  # their barycentric weights
+    pieces = list(itertools.pairwise(_TABLE_PIECES))
+    nodes = np.concatenate([0.5 * (lo + hi) + 0.5 * (hi - lo) * x for lo, hi in pieces])
+    matrix = np.zeros((targets.size, _TABLE_POINTS))
+    piece = np.clip(np.searchsorted(_TABLE_PIECES, targets, side="right") - 1, 0, len(pieces) - 1)
+    for j, (lo, hi) in enumerate(pieces):
+        sel = piece == j
+        v = (2.0 * targets[sel] - lo - hi) / (hi - lo)
+        diff = v[:, None] - x
+        exact = np.isclose(diff, 0.0, atol=1e-15)
+        with np.errstate(divide="ignore"):
+            terms = bary / diff
+        rows = terms / terms.sum(axis=1, keepdims=True)
+        hit = exact.any(axis=1)
+        rows[hit] = exact[hit].astype(float)
+        matrix[sel] = rows
+    return nodes, piece * _TABLE_POINTS, matrix
+
+
 def pole_rule(split_radius: float, spec=None) -> PoleRule:
     """Build the :class:`PoleRule` of ``spec`` (default :data:`POLE_RULE`) for a centred rule split at ``split_radius``."""
     spec = dict(POLE_RULE if spec is None else spec)
@@ -244,8 +287,9 @@ def pole_rule(split_radius: float, spec=None) -> PoleRule:
     the, whe = _quarter_turns(spec["edge_far"], spec["edge_near"])
     nf = spec["far_angular"] // 2
     phf = (np.arange(nf) + 0.5) * (np.pi / nf) - 0.5 * np.pi  # uniform on the half, offset by half a step
+    table_u, first, interp = _piecewise_interpolation(u.ravel())
     arrays = (np.cos(th), np.sin(th), wth, t, wt, float(spec["edge_max"]), grid, u, rho, w, np.cos(the), np.sin(the),
-              whe, np.cos(phf), np.sin(phf), np.full(nf, np.pi / nf))
+              whe, np.cos(phf), np.sin(phf), np.full(nf, np.pi / nf), table_u, first, interp)
     for arr in arrays:
         if isinstance(arr, np.ndarray):
             arr.setflags(write=False)

@@ -443,11 +443,28 @@ def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubr
     fits = grid = None
     if q.pole is not None:
         fits = _pole_fits(p0, h, lubricant, q)
-        pg = p0[:, None, None] * q.pole.grid_u
-        tl_g = lubricant.limiting_shear_stress(pg)
-        grid = (np.ascontiguousarray(tl_g, dtype=float),
-                np.ascontiguousarray(lubricant.viscosity(pg) / (h[:, None, None] * tl_g), dtype=float))
+        grid = _grid_fields(p0, h, lubricant, q.pole)
     return PreparedEllipse(a, b, p0, h, tau_l, stiffness, q, lubricant, _check_backend(backend), fits, grid)
+
+
+def _grid_fields(p0, h, lubricant, pr):
+    """tau_L and eta / (h tau_L) at the near-edge rules' radial nodes, shape (n, K, edge_radial):
+    exact on a small table in u (48 points), interpolated piecewise to the nodes
+    (:class:`~toroidal.contact.quadrature.PoleRule`); compiled where numba is installed (no
+    BLAS: its threads would compete with the kernel's process on a shared machine)."""
+    pt = p0[:, None] * pr.table_u
+    table_tl = np.ascontiguousarray(lubricant.limiting_shear_stress(pt), dtype=float)
+    table_ln_eta = np.ascontiguousarray(np.log(lubricant.viscosity(pt)), dtype=float)
+    shape = (p0.size, *pr.grid_u.shape)
+    if importlib.util.find_spec("numba") is not None:
+        from toroidal.contact.traction_numba import grid_fields_compiled
+
+        tl_g, k_g = grid_fields_compiled(table_tl, table_ln_eta, h, np.asarray(pr.grid_piece), np.asarray(pr.grid_interp))
+        return tl_g.reshape(shape), k_g.reshape(shape)
+    cols = pr.grid_piece[:, None] + np.arange(pr.grid_interp.shape[1])
+    tl_g = np.einsum("ntk,tk->nt", table_tl[:, cols], pr.grid_interp)
+    k_g = np.exp(np.einsum("ntk,tk->nt", table_ln_eta[:, cols], pr.grid_interp)) / (h[:, None] * tl_g)
+    return tl_g.reshape(shape), k_g.reshape(shape)
 
 
 #: Degree of the inner-disc fits of the spin-pole rule (the compiled kernel's ``_poly10``).

@@ -457,3 +457,27 @@ def pole_integrals_compiled(rows, a, b, tl, k, s0, w, quadrature, grid_fields, f
     tlg, kg = grid_fields
     kernel(rows, a, b, tl, k, tlg, kg, s0, w, *main, float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, *edge, out)
     return out
+
+
+@njit(cache=True, fastmath=True)
+def _grid_fields(table_tl, table_ln_eta, h, first, weights, tl_out, k_out):  # pragma: no cover - compiled
+    npt = weights.shape[1]
+    for i in range(table_tl.shape[0]):
+        for t in range(first.shape[0]):
+            f = first[t]
+            tl = 0.0
+            ln_eta = 0.0
+            for j in range(npt):
+                tl += weights[t, j] * table_tl[i, f + j]
+                ln_eta += weights[t, j] * table_ln_eta[i, f + j]
+            tl_out[i, t] = tl
+            k_out[i, t] = math.exp(ln_eta) / (h[i] * tl)
+
+
+def grid_fields_compiled(table_tl, table_ln_eta, h, first, weights):
+    """Piecewise interpolation of the field table to the near-edge nodes (see
+    :func:`toroidal.contact.traction.prepare_ellipse`); returns tau_L and eta / (h tau_L), shape (n, nodes)."""
+    n, m = table_tl.shape[0], first.shape[0]
+    tl_out, k_out = np.empty((n, m)), np.empty((n, m))
+    _grid_fields(table_tl, table_ln_eta, np.ascontiguousarray(h, dtype=float), first.astype(np.int64), weights, tl_out, k_out)
+    return tl_out, k_out
