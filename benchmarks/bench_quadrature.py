@@ -5,8 +5,11 @@ For each rule, against the converged reference of the covering set
 ``tests/generators/make_reference.py`` regenerates it): the largest error of F_x, M_n and
 the dissipation over their capacity scales, of the efficiency nu and of t_out at the
 reference's t_in, and the speed of the compiled serial kernel on 10,000 contact states
-(median of repeats, in this run). Ends with the cheapest rule that meets
-|d nu| <= 1e-4 and, separately, the one that also meets F <= 1e-4 of the capacity.
+(median of repeats, in this run) and its ratio to the previous default (centred 48 x 32,
+fixed split) measured alongside. Ends with the fastest rule that meets |d nu| <= 1e-4 and,
+separately, the one that also meets F and M_n <= 1e-4 of their capacities. The spin-pole
+adapted rule (the default, ``"pole"``) is evaluated with its default parameters
+(``toroidal.contact.quadrature.POLE_RULE``); the prototypes of its parts are in docs/quadrature.md.
 
 Run:  python benchmarks/bench_quadrature.py [--repeat 5]
 """
@@ -30,14 +33,16 @@ from toroidal.contact.quadrature import DEFAULT_DISC_ORDER, disc_quadrature
 from toroidal.contact.traction import ellipse_integrals, prepare_ellipse
 from toroidal.rheology.fluids import TABLE1_FLUID
 
-#: (radial, angular over the circle, split radius or None = at the spin pole, angular rule)
+#: (radial, angular over the circle, split radius or None = at the spin pole, angular rule[, "pole"])
 CANDIDATES = [
+    (48, 32, 0.8, "uniform", "pole"),
     (32, 24, 0.8, "uniform"),
     (32, 24, 0.8, "gauss"),
     (48, 24, 0.7, "uniform"),
     (40, 32, 0.8, "uniform"),
     (48, 28, 0.8, "uniform"),
     (48, 32, 0.8, "uniform"),
+    (48, 16, 0.8, "uniform"),
     (48, 32, 0.7, "gauss"),
     (64, 32, 0.7, "gauss"),
     (48, 48, 0.8, "uniform"),
@@ -80,30 +85,34 @@ def main() -> None:
     rows = load_covering_set()
     print(f"covering set: {len(rows)} operating points, {2 * len(rows)} contact states; "
           f"load average {os.getloadavg()[0]:.1f} (speeds are medians on a possibly shared machine)")
-    print(f"{'rule (radial, angular, split, angular rule)':44s} {'nodes':>5s} {'F/cap':>8s} {'M/cap':>8s} {'D/cap v':>8s} "
-          f"{'|dnu|':>8s} {'|dt_out|':>8s} {'M/s':>6s}")
+    print(f"{'rule (radial, angular, split, angular rule)':52s} {'nodes':>5s} {'F/cap':>8s} {'M/cap':>8s} {'D/cap v':>8s} "
+          f"{'|dnu|':>8s} {'|dt_out|':>8s} {'M/s':>6s} {'vs 48x32':>8s}")
     table = []
+    previous = (48, 32, 0.8, "uniform")
     for order in CANDIDATES:
         ce = contact_errors(rows, order)
         oe = operating_point_errors(rows, order)
         rate = speed(order, args.repeat)
+        rate_prev = speed(previous, args.repeat)  # alongside, so that load drifts cancel in the ratio
         q = disc_quadrature(*order)
-        row = (order, q.size // 2, ce["force"].max(), ce["moment"].max(), ce["dissipation"].max(),
-               oe["efficiency"].max(), oe["output_torque"].max(), rate, bool(oe["valid"].all()))
+        nodes = "adapt" if q.pole is not None else str(q.size // 2)
+        row = (order, nodes, ce["force"].max(), ce["moment"].max(), ce["dissipation"].max(),
+               oe["efficiency"].max(), oe["output_torque"].max(), rate, bool(oe["valid"].all()), rate / rate_prev)
         table.append(row)
         mark = " (default)" if order == DEFAULT_DISC_ORDER else ""
-        print(f"{str(order) + mark:44s} {row[1]:5d} {row[2]:8.1e} {row[3]:8.1e} {row[4]:8.1e} {row[5]:8.1e} {row[6]:8.1e} "
-              f"{rate / 1e6:6.3f}" + ("" if row[8] else "  some points fail"), flush=True)
+        print(f"{str(order) + mark:52s} {row[1]:>5s} {row[2]:8.1e} {row[3]:8.1e} {row[4]:8.1e} {row[5]:8.1e} {row[6]:8.1e} "
+              f"{rate / 1e6:6.3f} {row[9]:5.2f}x" + ("" if row[8] else "  some points fail"), flush=True)
     nu_ok = [r for r in table if r[5] <= 1e-4 and r[8]]
-    both = [r for r in nu_ok if r[2] <= 1e-4]
+    both = [r for r in nu_ok if r[2] <= 1e-4 and r[3] <= 1e-4]
     if nu_ok:
         r = max(nu_ok, key=lambda r: r[7])
         print(f"fastest rule with |dnu| <= 1e-4: {r[0]} ({r[7] / 1e6:.2f} M contacts/s serial, F error {r[2]:.1e} of capacity)")
     if both:
         r = max(both, key=lambda r: r[7])
-        print(f"fastest rule with |dnu| <= 1e-4 and F <= 1e-4 of capacity: {r[0]} ({r[7] / 1e6:.3f} M contacts/s serial)")
+        print(f"fastest rule with |dnu| <= 1e-4 and F, M <= 1e-4 of capacity: {r[0]} ({r[7] / 1e6:.3f} M contacts/s serial, "
+              f"{r[9]:.2f}x the previous default)")
     else:
-        print("no candidate meets F <= 1e-4 of capacity")
+        print("no candidate meets F, M <= 1e-4 of capacity")
 
 
 if __name__ == "__main__":
