@@ -234,8 +234,9 @@ class PreparedEllipse:
         :math:`\tau_L` (shape (n, 11), increasing powers), and the middle of
         :math:`\ln(\eta/(h\tau_L))` per contact, for the compiled kernel's moving nodes.
     grid_fields : tuple or None
-        For a rule with a spin-pole part: :math:`\tau_L` and :math:`\eta/(h\tau_L)` at the
-        radial nodes of each split of ``quadrature.pole.split_grid``, shape (n, K, n_radial).
+        For a rule with a spin-pole part: the exact field table of the near-edge rules and
+        their fields at the radial nodes of each split of ``quadrature.pole.split_grid``,
+        filled by the compiled kernel on first use (see ``_grid_fields``).
     """
 
     semi_axis_x: np.ndarray
@@ -286,7 +287,8 @@ class PreparedEllipse:
             parallel = rows.size >= PARALLEL_MIN_BATCH and _KERNEL_THREADS["parallel"]
             if self.quadrature.pole is not None:
                 out = pole_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit, self.stiffness,
-                                              s0, w, self.quadrature, self.grid_fields, self.pole_fits, parallel=parallel)
+                                              s0, w, self.quadrature, self.grid_fields, self.pole_fits,
+                                              self.film_thickness, parallel=parallel)
             else:
                 out = prepared_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit,
                                                   self.stiffness, s0, w, rho, wr, self.quadrature, parallel=parallel)
@@ -352,8 +354,8 @@ class PreparedEllipse:
             xi = nodes_rho * pr.edge_cos[None, :, None]
             eta = nodes_rho * (sgn * pr.edge_sin[None, :, None])
             weight = pr.grid_weight[best][:, None, :] * pr.edge_weight[None, :, None]
-            tl = self.grid_fields[0][r, best][:, None, :]
-            kk = self.grid_fields[1][r, best][:, None, :]
+            tl, kk = grid_split_fields(self, r, best)
+            tl, kk = tl[:, None, :], kk[:, None, :]
             out[:, edge] = self._numpy_nodes(r, s0[edge], w[edge], xi, eta, tl, kk, weight)
         if far.any():
             r = rows[far]
@@ -448,23 +450,40 @@ def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubr
 
 
 def _grid_fields(p0, h, lubricant, pr):
-    """tau_L and eta / (h tau_L) at the near-edge rules' radial nodes, shape (n, K, edge_radial):
-    exact on a small table in u (48 points), interpolated piecewise to the nodes
-    (:class:`~toroidal.contact.quadrature.PoleRule`); compiled where numba is installed (no
-    BLAS: its threads would compete with the kernel's process on a shared machine)."""
+    """The near-edge rules' field table and the (lazily filled) fields at their nodes.
+
+    The fields are exact on a small table in u (48 points per geometry, here) and interpolated
+    piecewise to the radial nodes of a split (:class:`~toroidal.contact.quadrature.PoleRule`)
+    the first time a state of that geometry uses that split (:func:`grid_split_fields`): a
+    geometry needs one to three of the 11 splits.
+
+    Returns
+    -------
+    tuple
+        ``(table_tl, table_ln_eta, tl, k, ready)``: tau_L and ln(eta) at ``pr.table_u``, shape
+        (n, 48); tau_L and eta / (h tau_L) at the nodes, shape (n, K, edge_radial), valid where
+        ``ready`` (shape (n, K), uint8) is set.
+    """
     pt = p0[:, None] * pr.table_u
     table_tl = np.ascontiguousarray(lubricant.limiting_shear_stress(pt), dtype=float)
     table_ln_eta = np.ascontiguousarray(np.log(lubricant.viscosity(pt)), dtype=float)
     shape = (p0.size, *pr.grid_u.shape)
-    if importlib.util.find_spec("numba") is not None:
-        from toroidal.contact.traction_numba import grid_fields_compiled
+    return table_tl, table_ln_eta, np.empty(shape), np.empty(shape), np.zeros(shape[:2], dtype=np.uint8)
 
-        tl_g, k_g = grid_fields_compiled(table_tl, table_ln_eta, h, np.asarray(pr.grid_piece), np.asarray(pr.grid_interp))
-        return tl_g.reshape(shape), k_g.reshape(shape)
-    cols = pr.grid_piece[:, None] + np.arange(pr.grid_interp.shape[1])
-    tl_g = np.einsum("ntk,tk->nt", table_tl[:, cols], pr.grid_interp)
-    k_g = np.exp(np.einsum("ntk,tk->nt", table_ln_eta[:, cols], pr.grid_interp)) / (h[:, None] * tl_g)
-    return tl_g.reshape(shape), k_g.reshape(shape)
+
+def grid_split_fields(prepared, rows, split):
+    """tau_L and eta / (h tau_L) at the nodes of near-edge split ``split`` (int array) for the
+    prepared contacts ``rows``, interpolated from the table (numpy; shape (n, edge_radial))."""
+    pr = prepared.quadrature.pole
+    table_tl, table_ln_eta = prepared.grid_fields[:2]
+    nr = pr.grid_u.shape[1]
+    targets = split[:, None] * nr + np.arange(nr)  # flat node indices, shape (n, nr)
+    cols = pr.grid_piece[targets][:, :, None] + np.arange(pr.grid_interp.shape[1])
+    weights = pr.grid_interp[targets]
+    r = rows[:, None, None]
+    tl = np.sum(table_tl[r, cols] * weights, axis=2)
+    ln_eta = np.sum(table_ln_eta[r, cols] * weights, axis=2)
+    return tl, np.exp(ln_eta) / (prepared.film_thickness[rows, None] * tl)
 
 
 #: Degree of the inner-disc fits of the spin-pole rule (the compiled kernel's ``_poly10``).

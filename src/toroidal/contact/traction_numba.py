@@ -353,9 +353,10 @@ def _nearest(grid, target):  # pragma: no cover - compiled
 # functions with few arguments (a call with the ~40 arrays of the whole kernel costs more than
 # a far-class state's integral).
 @njit(cache=True, fastmath=True)
-def _adapted_serial(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi,
-                    split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es, ew,
-                    fc, fs, fw, out):  # pragma: no cover - compiled
+def _adapted_serial(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
+                    wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es,
+                    ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
+    table_tl, table_ln_eta, tlg, kg, ready = grid_fields
     scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
     esin = np.empty(es.shape[0])
     for q in range(rows.shape[0]):
@@ -372,6 +373,9 @@ def _adapted_serial(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wp
                                        rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
         elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
             best = _nearest(grid, min(apole, grid[grid.shape[0] - 1]))
+            if ready[i, best] == 0:  # this geometry's fields at this split, on first use
+                _fill_split(i, best, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
+                ready[i, best] = 1
             for m in range(es.shape[0]):
                 esin[m] = sgn * es[m]
             fx, mn, diss = _centred_state(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], ec, esin, ew)
@@ -385,9 +389,11 @@ def _adapted_serial(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wp
 
 
 @njit(cache=True, fastmath=True, parallel=True)
-def _adapted_parallel(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi,
-                      split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es,
-                      ew, fc, fs, fw, out):  # pragma: no cover - compiled
+def _adapted_parallel(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
+                      wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec,
+                      es, ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
+    # two threads may fill the same (geometry, split) at once: they write the same values
+    table_tl, table_ln_eta, tlg, kg, ready = grid_fields
     for q in prange(rows.shape[0]):
         scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
         esin = np.empty(es.shape[0])
@@ -404,6 +410,9 @@ def _adapted_parallel(rows, a, b, tl, k, tlg, kg, s0, w, rho, wrad, cphi, sphi, 
                                        rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
         elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
             best = _nearest(grid, min(apole, grid[grid.shape[0] - 1]))
+            if ready[i, best] == 0:  # this geometry's fields at this split, on first use
+                _fill_split(i, best, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
+                ready[i, best] = 1
             for m in range(es.shape[0]):
                 esin[m] = sgn * es[m]
             fx, mn, diss = _centred_state(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], ec, esin, ew)
@@ -431,7 +440,7 @@ def _rule_arguments(quadrature):
     edge = (float(pr.edge_max), np.asarray(pr.split_grid), np.ascontiguousarray(pr.grid_rho),
             np.ascontiguousarray(pr.grid_weight), np.asarray(pr.edge_cos), np.asarray(pr.edge_sin),
             2.0 * np.asarray(pr.edge_weight), np.asarray(pr.far_cos), np.asarray(pr.far_sin),
-            2.0 * np.asarray(pr.far_weight))
+            2.0 * np.asarray(pr.far_weight), np.asarray(pr.grid_piece, dtype=np.int64), np.ascontiguousarray(pr.grid_interp))
     return main, edge
 
 
@@ -439,12 +448,13 @@ def _rule_arguments(quadrature):
 _RULE_ARGUMENTS: dict = {}
 
 
-def pole_integrals_compiled(rows, a, b, tl, k, s0, w, quadrature, grid_fields, fits, parallel=False) -> np.ndarray:
+def pole_integrals_compiled(rows, a, b, tl, k, s0, w, quadrature, grid_fields, fits, h, parallel=False) -> np.ndarray:
     """Compiled kernel of prepared contacts with the spin-pole adapted rule; returns shape (4, n).
 
-    ``grid_fields`` = (tau_L, eta / (h tau_L)) at the near-edge rules' radial nodes, shape
-    (n_geometries, K, n_radial); ``fits`` = (fit_centre, fit_half, lnk_coef, lnk_mid, tl_coef)
-    of the inner disc, as built by :func:`toroidal.contact.traction.prepare_ellipse`.
+    ``grid_fields`` = (table_tl, table_ln_eta, tl, k, ready): the near-edge rules' field table
+    and their fields at the nodes, filled here on first use; ``fits`` = (fit_centre, fit_half,
+    lnk_coef, lnk_mid, tl_coef) of the inner disc; ``h`` the film thickness of each geometry
+    [m]; as built by :func:`toroidal.contact.traction.prepare_ellipse`.
     """
     key = id(quadrature)
     cached = _RULE_ARGUMENTS.get(key)
@@ -454,30 +464,22 @@ def pole_integrals_compiled(rows, a, b, tl, k, s0, w, quadrature, grid_fields, f
     out = np.empty((4, rows.shape[0]))
     kernel = _adapted_parallel if parallel else _adapted_serial
     fit_centre, fit_half, lnk_c, lnk_mid, tl_c = fits
-    tlg, kg = grid_fields
-    kernel(rows, a, b, tl, k, tlg, kg, s0, w, *main, float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, *edge, out)
+    kernel(rows, a, b, tl, k, grid_fields, s0, w, *main, float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, *edge,
+           out=out, h=h)
     return out
 
 
-@njit(cache=True, fastmath=True)
-def _grid_fields(table_tl, table_ln_eta, h, first, weights, tl_out, k_out):  # pragma: no cover - compiled
+@njit(inline="always", fastmath=True)
+def _fill_split(i, best, nr, table_tl, table_ln_eta, h, first, weights, tlg, kg):  # pragma: no cover - compiled
+    """The fields of geometry i at the nodes of near-edge split ``best``, from the table."""
     npt = weights.shape[1]
-    for i in range(table_tl.shape[0]):
-        for t in range(first.shape[0]):
-            f = first[t]
-            tl = 0.0
-            ln_eta = 0.0
-            for j in range(npt):
-                tl += weights[t, j] * table_tl[i, f + j]
-                ln_eta += weights[t, j] * table_ln_eta[i, f + j]
-            tl_out[i, t] = tl
-            k_out[i, t] = math.exp(ln_eta) / (h[i] * tl)
-
-
-def grid_fields_compiled(table_tl, table_ln_eta, h, first, weights):
-    """Piecewise interpolation of the field table to the near-edge nodes (see
-    :func:`toroidal.contact.traction.prepare_ellipse`); returns tau_L and eta / (h tau_L), shape (n, nodes)."""
-    n, m = table_tl.shape[0], first.shape[0]
-    tl_out, k_out = np.empty((n, m)), np.empty((n, m))
-    _grid_fields(table_tl, table_ln_eta, np.ascontiguousarray(h, dtype=float), first.astype(np.int64), weights, tl_out, k_out)
-    return tl_out, k_out
+    for j in range(nr):
+        t = best * nr + j
+        f = first[t]
+        tl = 0.0
+        ln_eta = 0.0
+        for m in range(npt):
+            tl += weights[t, m] * table_tl[i, f + m]
+            ln_eta += weights[t, m] * table_ln_eta[i, f + m]
+        tlg[i, best, j] = tl
+        kg[i, best, j] = math.exp(ln_eta) / (h[i] * tl)
