@@ -142,9 +142,10 @@ def ellipse_integrals(
     Notes
     -----
     The sliding direction turns around the spin pole :math:`(0, \\Delta v_0/\\omega_s)`,
-    where the integrand has a point singularity; the radial rule is split at the pole's
-    normalised radius so that each radial segment integrates a smooth function
-    (the unsplit rule converges only as :math:`N^{-2}` there).
+    where the integrand has a point singularity; the default rule adapts to it per state
+    (rays from the pole, or a radial split near it: :class:`~toroidal.contact.quadrature.PoleRule`,
+    docs/quadrature.md); a rule with ``split_radius=None`` splits its radial rule at the pole's
+    normalised radius.
     """
     q = quadrature or disc_quadrature(*DEFAULT_DISC_ORDER)
     if q.split_radius is not None:
@@ -332,6 +333,10 @@ class PreparedEllipse:
     def _numpy_adapted_integrals(self, rows, s0, w, rho, wr):
         """Numpy twin of the spin-pole adapted rule (:class:`~toroidal.contact.quadrature.PoleRule`):
         the same choice of rule per state and the same nodes, over both halves of the ellipse."""
+        step = max(1, _CHUNK_VALUES // 1024)  # ~1000 nodes per state: keeps temporaries cache-sized
+        if rows.size > step:
+            return np.concatenate([self._numpy_adapted_integrals(rows[i:i + step], s0[i:i + step], w[i:i + step], rho, wr)
+                                   for i in range(0, rows.size, step)], axis=1)
         q = self.quadrature
         pr = q.pole
         with np.errstate(divide="ignore", invalid="ignore"):
