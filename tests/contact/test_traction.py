@@ -240,3 +240,27 @@ def test_pole_rule_integrates_known_moments_of_the_inner_disc(pole):
     eta = pole + d * s
     npt.assert_allclose(w.sum(), np.pi * rs**2 / 2, rtol=1e-6)
     npt.assert_allclose((w * eta**2).sum(), np.pi * rs**4 / 8, rtol=1e-6)
+
+
+def test_parallel_adapted_kernel_equals_the_serial_one(monkeypatch):
+    # the opt-in threads run the same per-state rules (and fill the lazy near-edge fields)
+    from toroidal.contact import traction
+    from toroidal.contact.quadrature import DEFAULT_DISC_ORDER
+    from toroidal.contact.traction import prepare_ellipse, set_parallel_kernel
+
+    rng = np.random.default_rng(5)
+    n = 300
+    geometry = (rng.uniform(0.9e-3, 1.8e-3, n), rng.uniform(1.7e-3, 3.6e-3, n), rng.uniform(2.2e9, 3.3e9, n),
+                rng.uniform(0.22e-6, 0.34e-6, n))
+    s0, w = -rng.uniform(0.0, 0.5, n), rng.uniform(-200.0, 200.0, n)
+    q = disc_quadrature(*DEFAULT_DISC_ORDER)
+    serial = prepare_ellipse(*geometry, TABLE1_FLUID, q, backend="numba").integrals(s0, w)
+    monkeypatch.setattr(traction, "PARALLEL_MIN_BATCH", 0)
+    before = set_parallel_kernel(True)
+    try:
+        threads = prepare_ellipse(*geometry, TABLE1_FLUID, q, backend="numba").integrals(s0, w)
+    finally:
+        set_parallel_kernel(before)
+    # the same operations per state: equal to rounding
+    npt.assert_allclose(threads.force_x, serial.force_x, rtol=1e-13, atol=1e-13 * np.abs(serial.force_x).max())
+    npt.assert_allclose(threads.spin_moment, serial.spin_moment, rtol=1e-13, atol=1e-13 * np.abs(serial.spin_moment).max())
