@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from toroidal.contact.quadrature import (
+    DEFAULT_DISC_ORDER,
     DiscQuadrature,
     LineQuadrature,
     disc_quadrature,
@@ -141,11 +142,12 @@ def ellipse_integrals(
     Notes
     -----
     The sliding direction turns around the spin pole :math:`(0, \\Delta v_0/\\omega_s)`,
-    where the integrand has a point singularity; the radial rule is split at the pole's
-    normalised radius so that each radial segment integrates a smooth function
-    (the unsplit rule converges only as :math:`N^{-2}` there).
+    where the integrand has a point singularity; the default rule adapts to it per state
+    (rays from the pole, or a radial split near it: :class:`~toroidal.contact.quadrature.PoleRule`,
+    docs/quadrature.md); a rule with ``split_radius=None`` splits its radial rule at the pole's
+    normalised radius.
     """
-    q = quadrature or disc_quadrature()
+    q = quadrature or disc_quadrature(*DEFAULT_DISC_ORDER)
     if q.split_radius is not None:
         arrays = np.broadcast_arrays(semi_axis_x, semi_axis_y, max_pressure, film_thickness, sliding_speed, spin_speed)
         prepared = prepare_ellipse(*arrays[:4], lubricant, q, backend)
@@ -226,6 +228,16 @@ class PreparedEllipse:
     quadrature : DiscQuadrature
     lubricant : toroidal.rheology.fluids.Lubricant
     backend : str
+    pole_fits : tuple or None
+        For a rule with a spin-pole part (``quadrature.pole``): ``(centre, half_width,
+        lnk_coef, lnk_mid, tau_coef)``, polynomial fits in :math:`v = (u - centre)/half\_width`
+        over the inner disc :math:`u_s < u < 1` of :math:`\ln(\eta/(h\tau_L))` and
+        :math:`\tau_L` (shape (n, 11), increasing powers), and the middle of
+        :math:`\ln(\eta/(h\tau_L))` per contact, for the compiled kernel's moving nodes.
+    grid_fields : tuple or None
+        For a rule with a spin-pole part: the exact field table of the near-edge rules and
+        their fields at the radial nodes of each split of ``quadrature.pole.split_grid``,
+        filled by the compiled kernel on first use (see ``_grid_fields``).
     """
 
     semi_axis_x: np.ndarray
@@ -237,6 +249,8 @@ class PreparedEllipse:
     quadrature: DiscQuadrature
     lubricant: object
     backend: str
+    pole_fits: tuple | None = None
+    grid_fields: tuple | None = None
 
     @property
     def size(self) -> int:
@@ -266,12 +280,22 @@ class PreparedEllipse:
                                      self.film_thickness[rows], s0, w, self.lubricant, self.quadrature, self.backend)
         _, rho, wr = self.quadrature.fixed_radial_rule()
         if self.backend == "numba":
-            from toroidal.contact.traction_numba import prepared_integrals_compiled
+            from toroidal.contact.traction_numba import (
+                pole_integrals_compiled,
+                prepared_integrals_compiled,
+            )
 
             parallel = rows.size >= PARALLEL_MIN_BATCH and _KERNEL_THREADS["parallel"]
-            out = prepared_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit, self.stiffness,
-                                              s0, w, rho, wr, self.quadrature, parallel=parallel)
+            if self.quadrature.pole is not None:
+                out = pole_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit, self.stiffness,
+                                              s0, w, self.quadrature, self.grid_fields, self.pole_fits,
+                                              self.film_thickness, parallel=parallel)
+            else:
+                out = prepared_integrals_compiled(rows, self.semi_axis_x, self.semi_axis_y, self.stress_limit,
+                                                  self.stiffness, s0, w, rho, wr, self.quadrature, parallel=parallel)
             return EllipseIntegrals(*out)
+        if self.quadrature.pole is not None:
+            return EllipseIntegrals(*self._numpy_adapted_integrals(rows, s0, w, rho, wr))
         return EllipseIntegrals(*self._numpy_integrals(rows, s0, w, rho, wr))
 
     def _numpy_integrals(self, rows, s0_all, w_all, rho, wr):
@@ -306,6 +330,93 @@ class PreparedEllipse:
             out[3, sl] = dissipation * area
         return out
 
+    def _numpy_adapted_integrals(self, rows, s0, w, rho, wr):
+        """Numpy twin of the spin-pole adapted rule (:class:`~toroidal.contact.quadrature.PoleRule`):
+        the same choice of rule per state and the same nodes, over both halves of the ellipse."""
+        step = max(1, _CHUNK_VALUES // 1024)  # ~1000 nodes per state: keeps temporaries cache-sized
+        if rows.size > step:
+            return np.concatenate([self._numpy_adapted_integrals(rows[i:i + step], s0[i:i + step], w[i:i + step], rho, wr)
+                                   for i in range(0, rows.size, step)], axis=1)
+        q = self.quadrature
+        pr = q.pole
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pole = np.where(w != 0.0, s0 / (w * self.semi_axis_y[rows]), np.inf)
+        apole = np.abs(pole)
+        out = np.empty((4, rows.size))
+        inner = apole < pr.max_pole
+        edge = ~inner & (apole < pr.edge_max)
+        far = ~inner & ~edge
+        half = q.cos_angle > 0.0
+        wrad = wr / q.angle_weight
+        main_angles = (q.cos_angle[half], q.sin_angle[half], q.angle_weight * q.angle_factor[half])
+        if inner.any():
+            out[:, inner] = self._numpy_pole_integrals(rows[inner], s0[inner], w[inner], rho, wrad, main_angles)
+        if edge.any():
+            r = rows[edge]
+            best = pr.split_index(apole[edge])
+            sgn = np.copysign(1.0, pole[edge])[:, None, None]
+            nodes_rho = pr.grid_rho[best][:, None, :]
+            xi = nodes_rho * pr.edge_cos[None, :, None]
+            eta = nodes_rho * (sgn * pr.edge_sin[None, :, None])
+            weight = pr.grid_weight[best][:, None, :] * pr.edge_weight[None, :, None]
+            tl, kk = grid_split_fields(self, r, best)
+            tl, kk = tl[:, None, :], kk[:, None, :]
+            out[:, edge] = self._numpy_nodes(r, s0[edge], w[edge], xi, eta, tl, kk, weight)
+        if far.any():
+            r = rows[far]
+            xi = rho[None, None, :] * pr.far_cos[None, :, None]
+            eta = rho[None, None, :] * pr.far_sin[None, :, None]
+            weight = wrad[None, None, :] * pr.far_weight[None, :, None]
+            out[:, far] = self._numpy_nodes(r, s0[far], w[far], xi, eta, self.stress_limit[r, None, :],
+                                            self.stiffness[r, None, :], weight)
+        return out
+
+    def _numpy_nodes(self, rows, s0, w, xi, eta, tau_l, stiff, weight):
+        """Integrals over nodes (xi, eta) of the half xi > 0 with weights summing to its area,
+        and their mirror images xi -> -xi; arrays broadcast to (n, ...)."""
+        n = rows.size
+        shape = np.broadcast_shapes(xi.shape, eta.shape, tau_l.shape, stiff.shape, weight.shape, (n, 1, 1))
+        xi, eta, tau_l, stiff, weight = (np.broadcast_to(v, shape).reshape(n, -1) for v in (xi, eta, tau_l, stiff, weight))
+        a = self.semi_axis_x[rows, None]
+        b = self.semi_axis_y[rows, None]
+        total = np.zeros((4, n))
+        for mirror in (1.0, -1.0):
+            x = mirror * a * xi
+            y = b * eta
+            vx = s0[:, None] - w[:, None] * y
+            vy = w[:, None] * x
+            speed = np.sqrt(vx * vx + vy * vy)
+            tau = -tau_l * np.expm1(-stiff * speed)
+            total[3] += np.sum(tau * speed * weight, axis=1)
+            g = tau / np.maximum(speed, 1e-300) * weight  # tau / |dv| -> finite; tau == 0 where |dv| == 0
+            total[0] += np.sum(g * vx, axis=1)
+            total[1] += np.sum(g * vy, axis=1)
+            total[2] += np.sum(g * (x * vy - y * vx), axis=1)
+        return total * (self.semi_axis_x[rows] * self.semi_axis_y[rows])
+
+    def _numpy_pole_integrals(self, rows, s0, w, rho, wrad, main_angles):
+        """Pole well inside: the outer ring on the centred rule's fixed nodes, the inner disc on
+        rays from the pole with the exact fields at the moving nodes."""
+        q = self.quadrature
+        pr = q.pole
+        n_outer = q.n_radial // 2
+        c, s, wphi = main_angles
+        ring = self._numpy_nodes(rows, s0, w, rho[None, None, :n_outer] * c[None, :, None],
+                                 rho[None, None, :n_outer] * s[None, :, None], self.stress_limit[rows, None, :n_outer],
+                                 self.stiffness[rows, None, :n_outer], wrad[None, None, :n_outer] * wphi[None, :, None])
+        pole = (s0 / (w * self.semi_axis_y[rows]))[:, None, None]
+        c = pr.ray_cos[None, :, None]
+        s = np.copysign(1.0, pole) * pr.ray_sin[None, :, None]  # -0.0 too (exact symmetry in w)
+        ds = np.sqrt(q.split_radius**2 - pole * pole * c * c) - pole * s
+        d = ds * pr.inner_t
+        weight = pr.ray_weight[None, :, None] * pr.inner_w * ds * d
+        xi, eta = d * c, pole + d * s
+        u = np.sqrt(np.maximum(1.0 - xi * xi - eta * eta, 0.0))
+        p = self.max_pressure[rows, None, None] * u
+        tau_l = self.lubricant.limiting_shear_stress(p)
+        stiff = self.lubricant.viscosity(p) / (self.film_thickness[rows, None, None] * tau_l)
+        return ring + self._numpy_nodes(rows, s0, w, xi, eta, tau_l, stiff, weight)
+
 
 def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubricant, quadrature=None, backend=None) -> PreparedEllipse:
     """Evaluate the pressure-dependent fields of a batch of contact geometries once.
@@ -327,7 +438,7 @@ def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubr
     -------
     PreparedEllipse
     """
-    q = quadrature or disc_quadrature()
+    q = quadrature or disc_quadrature(*DEFAULT_DISC_ORDER)
     arrays = np.broadcast_arrays(semi_axis_x, semi_axis_y, max_pressure, film_thickness)
     a, b, p0, h = (np.array(np.ravel(v), dtype=float) for v in arrays)  # own, writable copies
     if q.split_radius is None:
@@ -336,7 +447,79 @@ def prepare_ellipse(semi_axis_x, semi_axis_y, max_pressure, film_thickness, lubr
     p = p0[:, None] * u
     tau_l = np.ascontiguousarray(lubricant.limiting_shear_stress(p), dtype=float)
     stiffness = np.ascontiguousarray(lubricant.viscosity(p) / (h[:, None] * tau_l), dtype=float)
-    return PreparedEllipse(a, b, p0, h, tau_l, stiffness, q, lubricant, _check_backend(backend))
+    fits = grid = None
+    if q.pole is not None:
+        fits = _pole_fits(p0, h, lubricant, q)
+        grid = _grid_fields(p0, h, lubricant, q.pole)
+    return PreparedEllipse(a, b, p0, h, tau_l, stiffness, q, lubricant, _check_backend(backend), fits, grid)
+
+
+def _grid_fields(p0, h, lubricant, pr):
+    """The near-edge rules' field table and the (lazily filled) fields at their nodes.
+
+    The fields are exact on a small table in u (48 points per geometry, here) and interpolated
+    piecewise to the radial nodes of a split (:class:`~toroidal.contact.quadrature.PoleRule`)
+    the first time a state of that geometry uses that split (:func:`grid_split_fields`): a
+    geometry needs one to three of the 11 splits.
+
+    Returns
+    -------
+    tuple
+        ``(table_tl, table_ln_eta, tl, k, ready)``: tau_L and ln(eta) at ``pr.table_u``, shape
+        (n, 48); tau_L and eta / (h tau_L) at the nodes, shape (n, K, edge_radial), valid where
+        ``ready`` (shape (n, K), uint8) is set.
+    """
+    pt = p0[:, None] * pr.table_u
+    table_tl = np.ascontiguousarray(lubricant.limiting_shear_stress(pt), dtype=float)
+    table_ln_eta = np.ascontiguousarray(np.log(lubricant.viscosity(pt)), dtype=float)
+    shape = (p0.size, *pr.grid_u.shape)
+    return table_tl, table_ln_eta, np.empty(shape), np.empty(shape), np.zeros(shape[:2], dtype=np.uint8)
+
+
+def grid_split_fields(prepared, rows, split):
+    """tau_L and eta / (h tau_L) at the nodes of near-edge split ``split`` (int array) for the
+    prepared contacts ``rows``, interpolated from the table (numpy; shape (n, edge_radial))."""
+    pr = prepared.quadrature.pole
+    table_tl, table_ln_eta = prepared.grid_fields[:2]
+    nr = pr.grid_u.shape[1]
+    targets = split[:, None] * nr + np.arange(nr)  # flat node indices, shape (n, nr)
+    cols = pr.grid_piece[targets][:, :, None] + np.arange(pr.grid_interp.shape[1])
+    weights = pr.grid_interp[targets]
+    r = rows[:, None, None]
+    tl = np.sum(table_tl[r, cols] * weights, axis=2)
+    ln_eta = np.sum(table_ln_eta[r, cols] * weights, axis=2)
+    return tl, np.exp(ln_eta) / (prepared.film_thickness[rows, None] * tl)
+
+
+#: Degree of the inner-disc fits of the spin-pole rule (the compiled kernel's ``_poly10``).
+FIT_DEGREE = 10
+
+
+def _cheb_to_powers(v):
+    """Matrix mapping values at the points ``v`` to the coefficients of the interpolating
+    polynomial in powers of v (degree ``v.size - 1``; at Chebyshev points of [-1, 1] the
+    Vandermonde matrix of degree 10 is well conditioned, ~1e3)."""
+    return np.linalg.inv(np.polynomial.polynomial.polyvander(v, v.size - 1))
+
+
+def _pole_fits(p0, h, lubricant, quadrature):
+    """Polynomial fits of ln(eta/(h tau_L)) and tau_L in u over the inner disc (see PreparedEllipse).
+
+    Interpolation at the Chebyshev points of degree FIT_DEGREE, converted to powers of
+    v in [-1, 1]; for the Roelands viscosity the fit error is ~1e-11 (its singularity
+    p = -p_R lies far from [u_s, 1]); the limiting stress (linear in p) is exact.
+    """
+    u_s = float(np.sqrt(1.0 - quadrature.split_radius**2))
+    centre, half = 0.5 * (1.0 + u_s), 0.5 * (1.0 - u_s)
+    v = np.cos(np.pi * (np.arange(FIT_DEGREE + 1) + 0.5) / (FIT_DEGREE + 1))
+    p = p0[:, None] * (centre + half * v)
+    tau_l = lubricant.limiting_shear_stress(p)
+    lnk = np.log(lubricant.viscosity(p) / (h[:, None] * tau_l))
+    # values at the Chebyshev points -> coefficients of powers of v (a linear map)
+    to_powers = _cheb_to_powers(v)
+    coefs = [np.ascontiguousarray(field @ to_powers.T, dtype=float) for field in (lnk, tau_l)]
+    lnk_mid = np.ascontiguousarray(0.5 * (lnk.max(axis=1) + lnk.min(axis=1)))
+    return centre, half, coefs[0], lnk_mid, coefs[1]
 
 
 #: Whether the compiled kernel may use numba's parallel threads on large batches: off by

@@ -192,3 +192,294 @@ def prepared_integrals_compiled(rows, a, b, tl, k, s0, w, rho, wr, quadrature, p
            np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
            np.ascontiguousarray(quadrature.angle_factor[half]), out)
     return out
+
+
+# --------------------------------------------------------------------------- spin-pole rule
+# States whose spin pole (0, q) lies inside the inner disc rho < split (|q| < max_pole) integrate
+# the inner disc on rays from the pole (toroidal.contact.quadrature.PoleRule): the sliding
+# direction is constant along each ray, so the integrand is smooth there. The nodes move with q,
+# so their fields come from per-geometry polynomial fits in u over [u_s, 1] (degree 10,
+# toroidal.contact.traction.FIT_DEGREE, built by prepare_ellipse): ln(eta / (h tau_L)) and tau_L. The outer ring keeps
+# the centred rule's fixed nodes and prepared fields.
+
+@njit(inline="always", fastmath=True)
+def _exp_bounded(y):  # pragma: no cover - compiled
+    """exp(y) for |y| <= 40 (clamped), branch-free (vectorisable): 1 + expm1(y), so ~1e-13
+    relative above 0 and ~1e-16 absolute below (the kernel centres y on the fit's middle)."""
+    return 1.0 - _one_minus_exp_neg_signed(y)
+
+
+@njit(inline="always", fastmath=True)
+def _one_minus_exp_neg_signed(y):  # pragma: no cover - compiled
+    """-expm1(y) for |y| <= 40 (clamped): Taylor of expm1 at y/64 and six doublings."""
+    z = max(min(y, 40.0), -40.0) * 0.015625
+    d = _INV_FACT[12]
+    d = _INV_FACT[11] + z * d
+    d = _INV_FACT[10] + z * d
+    d = _INV_FACT[9] + z * d
+    d = _INV_FACT[8] + z * d
+    d = _INV_FACT[7] + z * d
+    d = _INV_FACT[6] + z * d
+    d = _INV_FACT[5] + z * d
+    d = _INV_FACT[4] + z * d
+    d = _INV_FACT[3] + z * d
+    d = _INV_FACT[2] + z * d
+    d = _INV_FACT[1] + z * d
+    d = z * (_INV_FACT[0] + z * d)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    d = d * (d + 2.0)
+    return -d
+
+
+@njit(inline="always", fastmath=True)
+def _poly10(c, i, v):  # pragma: no cover - compiled
+    """Horner of the degree-10 polynomial c[i, 0] + c[i, 1] v + ... (unrolled)."""
+    r = c[i, 10]
+    r = c[i, 9] + v * r
+    r = c[i, 8] + v * r
+    r = c[i, 7] + v * r
+    r = c[i, 6] + v * r
+    r = c[i, 5] + v * r
+    r = c[i, 4] + v * r
+    r = c[i, 3] + v * r
+    r = c[i, 2] + v * r
+    r = c[i, 1] + v * r
+    return c[i, 0] + v * r
+
+
+@njit(inline="always", fastmath=True)
+def _centred_sum(sq, wq, ai, bi, tlrow, krow, rho, wrad, nj, cphi, sphi, wphi):  # pragma: no cover - compiled
+    """Sums of the integrand over a centred product rule: radial nodes j < nj, angles m."""
+    fx = 0.0
+    mn = 0.0
+    diss = 0.0
+    for m in range(cphi.shape[0]):
+        ac = ai * cphi[m]
+        bs = bi * sphi[m]
+        fxm = 0.0
+        mnm = 0.0
+        dm = 0.0
+        for j in range(nj):
+            x = ac * rho[j]
+            y = bs * rho[j]
+            vx = sq - wq * y
+            vy = wq * x
+            sp = math.sqrt(vx * vx + vy * vy)
+            tau = tlrow[j] * _one_minus_exp_neg(krow[j] * sp)
+            dm += tau * sp * wrad[j]
+            # tau / sp is finite as sp -> 0 (Newtonian limit); where sp == 0 exactly, tau == 0
+            g = tau / max(sp, 1e-300) * wrad[j]
+            fxm += g * vx
+            mnm += g * (x * vy - y * vx)
+        fx += wphi[m] * fxm
+        mn += wphi[m] * mnm
+        diss += wphi[m] * dm
+    return fx, mn, diss
+
+
+@njit(inline="always", fastmath=True)
+def _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i,
+              scratch):  # pragma: no cover - compiled
+    """Sums over the rays from the pole (0, pole) to the circle rho = split (both halves)."""
+    # node positions and weights first (scratch rows), then the integrand over the flat nodes
+    nt = ti.shape[0]
+    nr = rc.shape[0]
+    for r in range(nr):
+        c = rc[r]
+        s = sgn * rsn[r]
+        ds = math.sqrt(split * split - pole * pole * c * c) - pole * s
+        for jt in range(nt):
+            d = ds * ti[jt]
+            node = r * nt + jt
+            scratch[0, node] = d * c
+            scratch[1, node] = pole + d * s
+            scratch[2, node] = 2.0 * rw[r] * wi[jt] * ds * d  # the half x > 0, doubled
+    kmid = math.exp(lnk_mid[i])
+    mid = lnk_mid[i]
+    fx = 0.0
+    mn = 0.0
+    diss = 0.0
+    for node in range(nr * nt):
+        xi = scratch[0, node]
+        eta = scratch[1, node]
+        wgt = scratch[2, node]
+        u = math.sqrt(max(1.0 - xi * xi - eta * eta, 0.0))
+        v = (u - fit_centre) / fit_half
+        kk = kmid * _exp_bounded(_poly10(lnk_c, i, v) - mid)
+        tli = _poly10(tl_c, i, v)
+        x = ai * xi
+        y = bi * eta
+        vx = sq - wq * y
+        vy = wq * x
+        sp = math.sqrt(vx * vx + vy * vy)
+        tau = tli * _one_minus_exp_neg(kk * sp)
+        diss += tau * sp * wgt
+        g = tau / max(sp, 1e-300) * wgt
+        fx += g * vx
+        mn += g * (x * vy - y * vx)
+    return fx, mn, diss
+
+
+@njit(fastmath=True)
+def _pole_state(sq, wq, ai, bi, pole, sgn, tlrow, krow, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti, wi, split,
+                fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch):  # pragma: no cover - compiled
+    """Pole well inside: rays in the inner disc, the centred rule's nodes in the outer ring."""
+    fx, mn, diss = _centred_sum(sq, wq, ai, bi, tlrow, krow, rho, wrad, n_outer, cphi, sphi, wphi)
+    fr, mr, dr = _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c,
+                           lnk_mid, tl_c, i, scratch)
+    return fx + fr, mn + mr, diss + dr
+
+
+@njit(fastmath=True)
+def _centred_state(sq, wq, ai, bi, tlrow, krow, rho, wrad, cphi, sphi, wphi):  # pragma: no cover - compiled
+    """A centred product rule over all its radial nodes (one compiled copy per call site)."""
+    return _centred_sum(sq, wq, ai, bi, tlrow, krow, rho, wrad, rho.shape[0], cphi, sphi, wphi)
+
+
+@njit(inline="always")
+def _nearest(grid, target):  # pragma: no cover - compiled
+    best = 0
+    for g in range(1, grid.shape[0]):
+        if abs(grid[g] - target) < abs(grid[best] - target):
+            best = g
+    return best
+
+
+# The loop bodies below dispatch each state to its rule; the rules are separate compiled
+# functions with few arguments (a call with the ~40 arrays of the whole kernel costs more than
+# a far-class state's integral).
+@njit(cache=True, fastmath=True)
+def _adapted_serial(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
+                    wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es,
+                    ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
+    table_tl, table_ln_eta, tlg, kg, ready = grid_fields
+    scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
+    esin = np.empty(es.shape[0])
+    for q in range(rows.shape[0]):
+        i = rows[q]
+        sq = s0[q]
+        wq = w[q]
+        ai = a[i]
+        bi = b[i]
+        pole = sq / (wq * bi) if wq != 0.0 else math.inf
+        apole = abs(pole)
+        sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+        if apole < max_pole:  # rays in the inner disc, the centred rule's nodes in the outer ring
+            fx, mn, diss = _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc,
+                                       rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
+        elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
+            best = _nearest(grid, min(apole, grid[grid.shape[0] - 1]))
+            if ready[i, best] == 0:  # this geometry's fields at this split, on first use
+                _fill_split(i, best, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
+                ready[i, best] = 1
+            for m in range(es.shape[0]):
+                esin[m] = sgn * es[m]
+            fx, mn, diss = _centred_state(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], ec, esin, ew)
+        else:  # pole well outside: fewer angles
+            fx, mn, diss = _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)
+        area = ai * bi
+        out[0, q] = fx * area
+        out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
+        out[2, q] = mn * area
+        out[3, q] = diss * area
+
+
+@njit(cache=True, fastmath=True, parallel=True)
+def _adapted_parallel(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
+                      wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec,
+                      es, ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
+    # two threads may fill the same (geometry, split) at once: they write the same values
+    table_tl, table_ln_eta, tlg, kg, ready = grid_fields
+    for q in prange(rows.shape[0]):
+        scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
+        esin = np.empty(es.shape[0])
+        i = rows[q]
+        sq = s0[q]
+        wq = w[q]
+        ai = a[i]
+        bi = b[i]
+        pole = sq / (wq * bi) if wq != 0.0 else math.inf
+        apole = abs(pole)
+        sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+        if apole < max_pole:  # rays in the inner disc, the centred rule's nodes in the outer ring
+            fx, mn, diss = _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc,
+                                       rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
+        elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
+            best = _nearest(grid, min(apole, grid[grid.shape[0] - 1]))
+            if ready[i, best] == 0:  # this geometry's fields at this split, on first use
+                _fill_split(i, best, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
+                ready[i, best] = 1
+            for m in range(es.shape[0]):
+                esin[m] = sgn * es[m]
+            fx, mn, diss = _centred_state(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], ec, esin, ew)
+        else:  # pole well outside: fewer angles
+            fx, mn, diss = _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)
+        area = ai * bi
+        out[0, q] = fx * area
+        out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
+        out[2, q] = mn * area
+        out[3, q] = diss * area
+
+
+def _rule_arguments(quadrature):
+    """The kernel's arguments that depend only on the rule (built once per rule, see below)."""
+    half = quadrature.cos_angle > 0.0
+    if 2 * np.count_nonzero(half) != quadrature.n_angular:
+        raise ValueError("the angular rule must pair its nodes under x -> -x")
+    pr = quadrature.pole
+    _, rho, wr = quadrature.fixed_radial_rule()
+    main = (np.ascontiguousarray(rho), np.ascontiguousarray(wr / quadrature.angle_weight),
+            np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
+            np.ascontiguousarray(2.0 * quadrature.angle_weight * quadrature.angle_factor[half]), quadrature.n_radial // 2,
+            np.asarray(pr.ray_cos), np.asarray(pr.ray_sin), np.asarray(pr.ray_weight), np.asarray(pr.inner_t),
+            np.asarray(pr.inner_w), float(quadrature.split_radius), float(pr.max_pole))
+    edge = (float(pr.edge_max), np.asarray(pr.split_grid), np.ascontiguousarray(pr.grid_rho),
+            np.ascontiguousarray(pr.grid_weight), np.asarray(pr.edge_cos), np.asarray(pr.edge_sin),
+            2.0 * np.asarray(pr.edge_weight), np.asarray(pr.far_cos), np.asarray(pr.far_sin),
+            2.0 * np.asarray(pr.far_weight), np.asarray(pr.grid_piece, dtype=np.int64), np.ascontiguousarray(pr.grid_interp))
+    return main, edge
+
+
+#: Kernel arguments per rule (rules are cached by toroidal.contact.quadrature.disc_quadrature).
+_RULE_ARGUMENTS: dict = {}
+
+
+def pole_integrals_compiled(rows, a, b, tl, k, s0, w, quadrature, grid_fields, fits, h, parallel=False) -> np.ndarray:
+    """Compiled kernel of prepared contacts with the spin-pole adapted rule; returns shape (4, n).
+
+    ``grid_fields`` = (table_tl, table_ln_eta, tl, k, ready): the near-edge rules' field table
+    and their fields at the nodes, filled here on first use; ``fits`` = (fit_centre, fit_half,
+    lnk_coef, lnk_mid, tl_coef) of the inner disc; ``h`` the film thickness of each geometry
+    [m]; as built by :func:`toroidal.contact.traction.prepare_ellipse`.
+    """
+    key = id(quadrature)
+    cached = _RULE_ARGUMENTS.get(key)
+    if cached is None or cached[0] is not quadrature:
+        cached = _RULE_ARGUMENTS[key] = (quadrature, *_rule_arguments(quadrature))
+    _, main, edge = cached
+    out = np.empty((4, rows.shape[0]))
+    kernel = _adapted_parallel if parallel else _adapted_serial
+    fit_centre, fit_half, lnk_c, lnk_mid, tl_c = fits
+    kernel(rows, a, b, tl, k, grid_fields, s0, w, *main, float(fit_centre), float(fit_half), lnk_c, lnk_mid, tl_c, *edge,
+           out=out, h=h)
+    return out
+
+
+@njit(inline="always", fastmath=True)
+def _fill_split(i, best, nr, table_tl, table_ln_eta, h, first, weights, tlg, kg):  # pragma: no cover - compiled
+    """The fields of geometry i at the nodes of near-edge split ``best``, from the table."""
+    npt = weights.shape[1]
+    for j in range(nr):
+        t = best * nr + j
+        f = first[t]
+        tl = 0.0
+        ln_eta = 0.0
+        for m in range(npt):
+            tl += weights[t, m] * table_tl[i, f + m]
+            ln_eta += weights[t, m] * table_ln_eta[i, f + m]
+        tlg[i, best, j] = tl
+        kg[i, best, j] = math.exp(ln_eta) / (h[i] * tl)
