@@ -264,3 +264,28 @@ def test_parallel_adapted_kernel_equals_the_serial_one(monkeypatch):
     # the same operations per state: equal to rounding
     npt.assert_allclose(threads.force_x, serial.force_x, rtol=1e-13, atol=1e-13 * np.abs(serial.force_x).max())
     npt.assert_allclose(threads.spin_moment, serial.spin_moment, rtol=1e-13, atol=1e-13 * np.abs(serial.spin_moment).max())
+
+
+def test_pole_rule_is_right_at_extreme_pressures():
+    # Regression: the spin-pole rule's moving nodes take ln(eta / (h tau_L)) from a fit, and
+    # the kernel's branch-free exp is exact only for |y| <= 40 about the fit's middle. Above
+    # ~18 GPa (a user's 1 MN on a small SHTV) the span of ln k passes that and the clamped
+    # exp made the traction jump with the creep (no root). The kernel now reduces the range
+    # (exp(y) = exp(y / 2^m)^(2^m)); it must agree with the numpy twin (exact fields) there.
+    from toroidal.contact.traction import prepare_ellipse
+
+    rng = np.random.default_rng(5)
+    n = 300
+    a, b = rng.uniform(0.5e-3, 5e-3, n), rng.uniform(0.5e-3, 5e-3, n)
+    p, h = rng.uniform(3e9, 30e9, n), rng.uniform(1e-9, 0.3e-6, n)
+    w = rng.uniform(-300, 300, n)
+    s0 = rng.uniform(-0.65, 0.65, n) * w * b  # spin pole inside the inner disc: the ray rule
+    q = disc_quadrature(48, 32, 0.8, "uniform", "pole")
+    idx = np.arange(n)
+    got = prepare_ellipse(a, b, p, h, TABLE1_FLUID, q, backend="numba").integrals(s0, w, idx)
+    want = prepare_ellipse(a, b, p, h, TABLE1_FLUID, q, backend="numpy").integrals(s0, w, idx)
+    scale = TABLE1_FLUID.limiting_shear_stress(p) * np.pi * a * b
+    # the same nodes; fitted fields (1e-11) and the polynomial exp (1e-13 per squaring) against
+    # exact ones: agreement far below the rule's own error (1e-4 of capacity)
+    np.testing.assert_allclose(got.force_x, want.force_x, rtol=0, atol=1e-9 * scale.max())
+    np.testing.assert_allclose(got.spin_moment, want.spin_moment, rtol=0, atol=1e-9 * (scale * b).max())

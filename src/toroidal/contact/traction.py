@@ -232,8 +232,9 @@ class PreparedEllipse:
         For a rule with a spin-pole part (``quadrature.pole``): ``(centre, half_width,
         lnk_coef, lnk_mid, tau_coef)``, polynomial fits in :math:`v = (u - centre)/half\_width`
         over the inner disc :math:`u_s < u < 1` of :math:`\ln(\eta/(h\tau_L))` and
-        :math:`\tau_L` (shape (n, 11), increasing powers), and the middle of
-        :math:`\ln(\eta/(h\tau_L))` per contact, for the compiled kernel's moving nodes.
+        :math:`\tau_L` (shape (n, 11), increasing powers), and, shape (3, n), the middle of
+        :math:`\ln(\eta/(h\tau_L))` per contact with the scale :math:`2^{-m}` and the count
+        :math:`m` of the kernel's range reduction of exp, for the compiled kernel's moving nodes.
     grid_fields : tuple or None
         For a rule with a spin-pole part: the exact field table of the near-edge rules and
         their fields at the radial nodes of each split of ``quadrature.pole.split_grid``,
@@ -518,8 +519,18 @@ def _pole_fits(p0, h, lubricant, quadrature):
     # values at the Chebyshev points -> coefficients of powers of v (a linear map)
     to_powers = _cheb_to_powers(v)
     coefs = [np.ascontiguousarray(field @ to_powers.T, dtype=float) for field in (lnk, tau_l)]
-    lnk_mid = np.ascontiguousarray(0.5 * (lnk.max(axis=1) + lnk.min(axis=1)))
-    return centre, half, coefs[0], lnk_mid, coefs[1]
+    lnk_mid = 0.5 * (lnk.max(axis=1) + lnk.min(axis=1))
+    # The kernel's exp is exact to ~1e-13 relative for |y| <= EXP_REDUCED_RANGE (its absolute
+    # error ~1e-16 is small against e^-10); a wider span of ln k (p_max above ~5 GPa) is
+    # reduced by 2^m and the result squared m times.
+    half_span = 0.5 * (lnk.max(axis=1) - lnk.min(axis=1))
+    squarings = np.maximum(np.ceil(np.log2(np.maximum(half_span, 1e-300) / EXP_REDUCED_RANGE)), 0.0)
+    mid_scale_m = np.ascontiguousarray(np.stack([lnk_mid, 2.0**-squarings, squarings]), dtype=float)
+    return centre, half, coefs[0], mid_scale_m, coefs[1]
+
+
+#: Largest |y| at which the inner-disc fits evaluate exp(y) without range reduction (see _pole_fits).
+EXP_REDUCED_RANGE = 10.0
 
 
 #: Whether the compiled kernel may use numba's parallel threads on large batches: off by

@@ -284,7 +284,11 @@ def _centred_sum(sq, wq, ai, bi, tlrow, krow, rho, wrad, nj, cphi, sphi, wphi): 
 @njit(inline="always", fastmath=True)
 def _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i,
               scratch):  # pragma: no cover - compiled
-    """Sums over the rays from the pole (0, pole) to the circle rho = split (both halves)."""
+    """Sums over the rays from the pole (0, pole) to the circle rho = split (both halves).
+
+    ``lnk_mid`` holds, per geometry, the middle of ln k over the inner disc (row 0), the
+    scale 2^-m (row 1) and m (row 2) of the range reduction of exp (see ``_pole_fits``).
+    """
     # node positions and weights first (scratch rows), then the integrand over the flat nodes
     nt = ti.shape[0]
     nr = rc.shape[0]
@@ -298,8 +302,10 @@ def _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre,
             scratch[0, node] = d * c
             scratch[1, node] = pole + d * s
             scratch[2, node] = 2.0 * rw[r] * wi[jt] * ds * d  # the half x > 0, doubled
-    kmid = math.exp(lnk_mid[i])
-    mid = lnk_mid[i]
+    kmid = math.exp(lnk_mid[0, i])
+    mid = lnk_mid[0, i]
+    lnk_scale = lnk_mid[1, i]
+    n_squarings = int(lnk_mid[2, i])
     fx = 0.0
     mn = 0.0
     diss = 0.0
@@ -309,7 +315,10 @@ def _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre,
         wgt = scratch[2, node]
         u = math.sqrt(max(1.0 - xi * xi - eta * eta, 0.0))
         v = (u - fit_centre) / fit_half
-        kk = kmid * _exp_bounded(_poly10(lnk_c, i, v) - mid)
+        kk = _exp_bounded((_poly10(lnk_c, i, v) - mid) * lnk_scale)
+        for _ in range(n_squarings):  # exp(y) = exp(y / 2^m)^(2^m): |y / 2^m| stays where _exp_bounded is exact
+            kk *= kk
+        kk *= kmid
         tli = _poly10(tl_c, i, v)
         x = ai * xi
         y = bi * eta
