@@ -8,7 +8,7 @@ coefficient is :math:`t_{in} = T_{in}/(m n F_N r_{in})` (docs/model.md §1.11). 
 
 * :class:`OptimalClamping` — the article's assumption (Bottiglione et al. 2013, §5.3; model
   assumption 17): :math:`F_N` tuned so that :math:`t_{in} = t_{opt}(s)`, the coefficient of
-  best efficiency of the reference curve (20 kN, 2000 rpm);
+  best efficiency of the reference curve (20 kN, 2000 rpm), joined smoothly to a floor;
 * :class:`ProportionalClamping` — :math:`F_N = \\max(F_0, |T_{in}|/(m n\\,t_d\\,r_0))`: a
   hydraulic loader that holds a design torque coefficient :math:`t_d` (referred to the cavity
   radius :math:`r_0`), a fraction of the saturation coefficient (a margin against gross slip),
@@ -167,13 +167,22 @@ def _limit(variator, ratio, wanted, max_pressure, reverse, options) -> ClampingL
 
 @dataclass(frozen=True)
 class OptimalClamping:
-    """The article's law: :math:`F_N = T_{in}/(m n\\,t_{opt}(s)\\,r_{in})`, so :math:`t_{in} = t_{opt}`.
+    """The article's law: :math:`F_{opt} = T_{in}/(m n\\,t_{opt}(s)\\,r_{in})`, so :math:`t_{in} = t_{opt}`, above a floor.
 
     :math:`t_{opt}(s)` is the optimal coefficient of the reference optimal-efficiency curve
     (:func:`~toroidal.variator.reference_curves.reference_curves`, 31 ratio nodes, linear in
     between). At the reference load and speed this gives exactly the article's efficiency
     :math:`\\nu_{opt}(s)`; at other loads and speeds it is the article's rule applied as it
     stands (close to, not exactly, the best load there).
+
+    The floor :math:`F_{min}` joins smoothly: :math:`F_N = (F_{min}^2 + F_{opt}^2)^{1/2}`. A hard
+    :math:`\\max(F_{min}, F_{opt})` would hold :math:`t_{in} = t_{opt}` (the optimum of the
+    20 kN contact) on a 2 kN contact at the hand-over torque, close to its saturation: the
+    efficiency then dips by up to 0.09 in a narrow V at a ratio-dependent torque, which is
+    neither the best load there nor a feature a torque grid can resolve. The smooth floor keeps
+    :math:`t_{in} < t_{opt}` near the floor and changes :math:`F_N` by
+    :math:`\\tfrac12 (F_{min}/F_{opt})^2` relative far above it (0.5 % at 20 kN with the
+    default floor, where :math:`\\nu` is flat in :math:`t`: a change below 1e-5).
 
     Parameters
     ----------
@@ -218,7 +227,7 @@ class OptimalClamping:
         torque = np.abs(np.asarray(input_torque, dtype=float))
         t_opt = self.torque_coefficient(variator, ratio, reverse=reverse, options=options)
         wanted = torque / (load_paths(variator) * t_opt * input_contact_radius(variator, ratio, reverse))
-        return _limit(variator, ratio, np.maximum(wanted, self.min_normal_load), self.max_pressure, reverse, options)
+        return _limit(variator, ratio, np.hypot(wanted, self.min_normal_load), self.max_pressure, reverse, options)
 
 
 def _design_coefficient(variator, fraction, normal_load, input_speed, options, nodes=REFERENCE_RATIO_NODES) -> float:

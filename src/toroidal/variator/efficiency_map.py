@@ -10,8 +10,16 @@ hold NaN.
 Axes: the geometric ratio :math:`s` (uniform nodes), the torque on the power-input disc
 :math:`T_{in}` (total over the load paths) and its speed :math:`\\omega_{in}`; forward is
 power from disc A to disc B (KERS recovery: input = disc A), reverse from B to A (boost:
-input = disc B). Interpolation is linear in the ratio and in the logarithms of torque and
-speed (:mod:`toroidal.variator.map_lookup`), clamped at the ends.
+input = disc B). Interpolation is linear in the ratio, linear in the torque (of the loss
+torque :math:`(1-\\nu)T`) and linear in the logarithm of the speed
+(:mod:`toroidal.variator.map_lookup`), clamped at the ends.
+
+Every cell of the grid is checked a posteriori: the efficiency is solved directly at the cell
+centre (in the same batch as the nodes) and compared with the interpolated value. A cell is
+*trusted* if its eight corners are valid and the centre agrees to ``cell_tolerance`` (default
+:data:`DEFAULT_CELL_TOLERANCE`); the lookup's torque capacity of a (ratio, speed) cell ends
+at the first torque cell that is not trusted, so the KERS never steps on a cell whose
+interpolation is not known to hold (docs/kers-map.md).
 
 A computed map is stored in the disk cache (:func:`toroidal.cache.cached_arrays`) under a
 hash of the variator, the law, the grid and the model options (and the package code), and
@@ -25,6 +33,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, fields
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +45,7 @@ from toroidal.variator.map_lookup import cell_capacity, efficiency_at, locate
 from toroidal.variator.performance import ModelOptions, solve_operating_point
 
 __all__ = [
+    "DEFAULT_CELL_TOLERANCE",
     "DEFAULT_SPEEDS_RPM",
     "DEFAULT_TORQUES_NM",
     "EfficiencyMap",
@@ -54,8 +64,17 @@ DEFAULT_TORQUES_NM = tuple(float(x) for x in np.geomspace(2.0, 600.0, 24))
 DEFAULT_SPEEDS_RPM = tuple(float(x) for x in np.geomspace(300.0, 6000.0, 8))
 #: Default number of ratio nodes (those of the KERS efficiency curves).
 DEFAULT_RATIO_NODES = 31
+#: |dnu| allowed between the interpolated and the directly solved efficiency at a cell centre
+#: for the cell to be trusted: half the 2e-3 bound the map must meet anywhere in a trusted cell,
+#: a margin for off-centre points (the linear error is largest at the centre of a smooth cell,
+#: but curvatures of opposite sign along two axes can cancel there). [-]
+DEFAULT_CELL_TOLERANCE = 1e-3
+#: Rounds of torque refinement where the cell check fails (each halves the torque step there;
+#: a kink's interpolation error halves with it). [-]
+DEFAULT_REFINE_ROUNDS = 2
 _DIRECTIONS = ("forward", "reverse")
 _ARRAYS = ("efficiency", "normal_load", "max_pressure", "valid", "pressure_limited")
+_CELL_ARRAYS = ("cell_error", "cell_trusted")
 
 
 def default_axes(variator: Variator, n_ratios: int = DEFAULT_RATIO_NODES):
@@ -75,6 +94,35 @@ def _axis(name, values, *, positive=True) -> np.ndarray:
     if arr.size > 1 and np.any(np.diff(arr) <= 0):
         raise InputError(name, values, "strictly increasing values")
     return arr
+
+
+def _corners(a: np.ndarray) -> list[np.ndarray]:
+    """The eight corner values of every cell, each of shape (n_s - 1, n_tc, n_wc).
+
+    A cell spans two nodes of an axis (``n - 1`` cells), or the single node of an axis of one.
+    """
+    n_s, n_t, n_w = a.shape
+    two = lambda n: (slice(0, n - 1), slice(1, n)) if n > 1 else (slice(0, 1), slice(0, 1))
+    return [a[si, sj, sk] for si in two(n_s) for sj in two(n_t) for sk in two(n_w)]
+
+
+def _pad(cells: np.ndarray, shape, fill) -> np.ndarray:
+    """Cell values stored at the cells' lowest-corner nodes (node-shaped; ``fill`` elsewhere)."""
+    out = np.full(shape, fill, dtype=cells.dtype)
+    out[: cells.shape[0], : cells.shape[1], : cells.shape[2]] = cells
+    return out
+
+
+def _cells_of(valid: np.ndarray) -> np.ndarray:
+    """Node-shaped: the cell whose lowest corner is the node has all its corners valid."""
+    return _pad(np.logical_and.reduce(_corners(valid)), valid.shape, False)
+
+
+def _centres(ratios, torques, speeds):
+    """Cell centres in the lookup's coordinates: ratio and torque mid-points, speed geometric mean."""
+    mid = lambda x: 0.5 * (x[:-1] + x[1:]) if x.size > 1 else x
+    geo = lambda x: np.sqrt(x[:-1] * x[1:]) if x.size > 1 else x
+    return np.meshgrid(mid(ratios), mid(torques), geo(speeds), indexing="ij")
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,6 +151,16 @@ class EfficiencyMap:
     key : str
         Hash of the inputs (variator, law, grid, options, package code).
     source : str
+    cell_error_forward, cell_error_reverse : ndarray, optional
+        :math:`|\\Delta\\nu|` at the centre of the cell whose lowest corner is the node
+        (interpolated minus directly solved); NaN where not checked (no such cell, a corner or
+        the centre invalid). Default: all NaN (not checked). [-]
+    cell_trusted_forward, cell_trusted_reverse : ndarray of bool, optional
+        The cell whose lowest corner is the node is trusted by the lookup: every corner valid
+        and, when checked, the centre error within ``cell_tolerance``. Default: every corner
+        valid (a map built without the check).
+    cell_tolerance : float, optional
+        The tolerance of the check (NaN: not checked). [-]
     """
 
     variator: str
@@ -122,16 +180,26 @@ class EfficiencyMap:
     pressure_limited_reverse: np.ndarray
     key: str = ""
     source: str = ""
+    cell_error_forward: np.ndarray | None = None
+    cell_error_reverse: np.ndarray | None = None
+    cell_trusted_forward: np.ndarray | None = None
+    cell_trusted_reverse: np.ndarray | None = None
+    cell_tolerance: float = math.nan
 
     def __post_init__(self):
         shape = (self.ratio.size, self.input_torque.size, self.input_speed.size)
         if self.ratio.size < 2:
             raise InputError("ratio", self.ratio.tolist(), "at least two ratio nodes")
         for d in _DIRECTIONS:
-            for a in _ARRAYS:
+            if getattr(self, f"cell_error_{d}") is None:
+                object.__setattr__(self, f"cell_error_{d}", np.full(shape, np.nan))
+            if getattr(self, f"cell_trusted_{d}") is None:
+                object.__setattr__(self, f"cell_trusted_{d}", _cells_of(np.asarray(getattr(self, f"valid_{d}"), bool)))
+            for a in _ARRAYS + _CELL_ARRAYS:
                 arr = getattr(self, f"{a}_{d}")
                 if np.shape(arr) != shape:
                     raise InputError(f"{a}_{d}", f"shape {np.shape(arr)}", f"shape {shape}")
+        object.__setattr__(self, "cell_tolerance", float(self.cell_tolerance))
 
     # ------------------------------------------------------------------ access
     @property
@@ -145,8 +213,28 @@ class EfficiencyMap:
         return float(self.ratio[0]), float(self.ratio[-1])
 
     def get(self, name: str, reverse: bool = False) -> np.ndarray:
-        """One of ``efficiency``, ``normal_load``, ``max_pressure``, ``valid``, ``pressure_limited``."""
+        """One of ``efficiency``, ``normal_load``, ``max_pressure``, ``valid``, ``pressure_limited``,
+        ``cell_error``, ``cell_trusted``."""
         return getattr(self, f"{name}_{'reverse' if reverse else 'forward'}")
+
+    def trusted_capacity(self, reverse: bool = False) -> np.ndarray:
+        """Torque capacity of each (ratio cell, speed cell), shape (n_s - 1, max(n_w - 1, 1)). [N m]
+
+        The upper torque node of the last cell of the run of trusted torque cells from the
+        first; the first torque node if no cell is trusted but the first nodes are valid; 0 if
+        not; ``inf`` for a single curve (torque-independent) on valid nodes. The KERS lookup
+        limits the torque to it (:func:`toroidal.variator.map_lookup.cell_capacity`).
+        """
+        n_s, n_t, n_w = self.shape
+        n_wc = n_w - 1 if n_w > 1 else 1
+        valid = self.get("valid", reverse)
+        first = _cells_of(valid[:, :1, :])[: n_s - 1, 0, :n_wc]  # the four corners at the first torque node
+        if n_t == 1 and not np.isfinite(self.input_torque[0]):
+            return np.where(first, math.inf, 0.0)
+        trusted = self.get("cell_trusted", reverse)[: n_s - 1, : max(n_t - 1, 1), :n_wc]
+        count = np.cumprod(trusted, axis=1).sum(axis=1) if n_t > 1 else np.zeros((n_s - 1, n_wc), int)
+        return np.where(count > 0, self.input_torque[np.minimum(count, n_t - 1)],
+                        np.where(first, self.input_torque[0], 0.0))
 
     def capacity(self, reverse: bool = False) -> np.ndarray:
         """Torque capacity at each (ratio, speed) node, shape (n_s, n_w). [N m]
@@ -164,17 +252,16 @@ class EfficiencyMap:
     def kernel_tables(self):
         """The flat tables of the compiled lookup (see :mod:`toroidal.variator.map_lookup`).
 
-        Returns ``(ratio, inv_step, log_torque, log_speed, fwd, rev, cap_fwd, cap_rev)``. With
+        Returns ``(ratio, inv_step, torque, log_speed, fwd, rev, cap_fwd, cap_rev)``. With
         a torque axis ``fwd``/``rev`` hold the loss torque :math:`(1-\\nu)T` [N m], interpolated
         and turned back into :math:`\\nu = 1 - L/T` by the lookup (smoother in the torque than
         :math:`\\nu`, which falls as :math:`1/T` where a preload dominates); with one torque node
         they hold :math:`\\nu`. Invalid nodes hold 0 loss (never read: the capacity keeps
-        lookups on valid corners).
+        lookups on trusted cells). ``cap_fwd``/``cap_rev`` are :meth:`trusted_capacity`.
         """
         steps = np.diff(self.ratio)
         inv = float(1.0 / steps[0]) if np.allclose(steps, steps[0], rtol=1e-9, atol=0.0) else 0.0
         with np.errstate(invalid="ignore", divide="ignore"):
-            lt = np.log(self.input_torque)
             lw = np.log(self.input_speed)
 
         single = self.input_torque.size == 1
@@ -184,13 +271,18 @@ class EfficiencyMap:
             return np.ascontiguousarray(np.where(np.isfinite(value), value, 0.0 if not single else 1.0).ravel(),
                                         dtype=np.float64)
 
-        return (np.ascontiguousarray(self.ratio, dtype=np.float64), inv, np.ascontiguousarray(lt),
+        return (np.ascontiguousarray(self.ratio, dtype=np.float64), inv,
+                np.ascontiguousarray(self.input_torque, dtype=np.float64),
                 np.ascontiguousarray(lw), flat(self.efficiency_forward), flat(self.efficiency_reverse),
-                np.ascontiguousarray(self.capacity(False).ravel(), dtype=np.float64),
-                np.ascontiguousarray(self.capacity(True).ravel(), dtype=np.float64))
+                np.ascontiguousarray(self.trusted_capacity(False).ravel(), dtype=np.float64),
+                np.ascontiguousarray(self.trusted_capacity(True).ravel(), dtype=np.float64))
+
+    @cached_property
+    def _tables(self):
+        return self.kernel_tables()
 
     def _cell(self, ratio, speed):
-        ratio_nodes, inv, _, lw = self.kernel_tables()[:4]
+        ratio_nodes, inv, _, lw = self._tables[:4]
         i, a = locate(float(ratio), ratio_nodes, inv)
         k, c = locate(math.log(speed), lw, 0.0)
         return i, a, k, c
@@ -198,11 +290,10 @@ class EfficiencyMap:
     def efficiency(self, ratio, input_torque, input_speed, *, reverse: bool = False) -> np.ndarray:
         """Interpolated efficiency (the Python twin of the stepper's compiled lookup). [-]
 
-        Arguments broadcast; ratio [-], torque [N m], speed [rad/s]. Where a corner of the
-        cell is not valid the value is meaningless: check :meth:`cell_capacity` (or
-        ``valid``) first.
+        Arguments broadcast; ratio [-], torque [N m], speed [rad/s]. Above :meth:`cell_capacity`
+        the value is not trusted (an invalid corner, or a cell that failed the check).
         """
-        tables = self.kernel_tables()
+        tables = self._tables
         table = tables[5] if reverse else tables[4]
         log_t = tables[2]
         _, n_t, n_w = self.shape
@@ -214,8 +305,8 @@ class EfficiencyMap:
         return out
 
     def cell_capacity(self, ratio, input_speed, *, reverse: bool = False) -> np.ndarray:
-        """Capacity of the cell holding (ratio, speed): below it the lookup is on valid points. [N m]"""
-        cap = self.capacity(reverse).ravel()
+        """Capacity of the cell holding (ratio, speed): below it the lookup is on trusted cells. [N m]"""
+        cap = self._tables[7 if reverse else 6]
         n_w = self.shape[2]
         r, w = np.broadcast_arrays(np.asarray(ratio, float), np.asarray(input_speed, float))
         out = np.empty(r.shape)
@@ -235,9 +326,14 @@ class EfficiencyMap:
         kw = {}
         for f in fields(cls):
             value = arrays[f.name]
-            kw[f.name] = str(value) if f.name in ("variator", "law", "key", "source") else np.asarray(value)
+            if f.name in ("variator", "law", "key", "source"):
+                kw[f.name] = str(value)
+            elif f.name == "cell_tolerance":
+                kw[f.name] = float(value)
+            else:
+                kw[f.name] = np.asarray(value)
         for d in _DIRECTIONS:
-            for a in ("valid", "pressure_limited"):
+            for a in ("valid", "pressure_limited", "cell_trusted"):
                 kw[f"{a}_{d}"] = kw[f"{a}_{d}"].astype(bool)
         return cls(**kw)
 
@@ -259,11 +355,14 @@ class EfficiencyMap:
                 "max_pressure_pa": self.get("max_pressure", rev).ravel(),
                 "valid": self.get("valid", rev).ravel(),
                 "pressure_limited": self.get("pressure_limited", rev).ravel(),
+                "cell_centre_error": self.get("cell_error", rev).ravel(),
+                "cell_trusted": self.get("cell_trusted", rev).ravel(),
             }))
         table = pd.concat(parts, ignore_index=True)
         table.insert(0, "variator", self.variator)
         table.insert(1, "law", self.law)
         table["key"] = self.key
+        table["cell_tolerance"] = self.cell_tolerance
         return table
 
     @classmethod
@@ -278,14 +377,16 @@ class EfficiencyMap:
         shape = (ratio.size, torque.size, speed.size)
         kw = {"variator": str(table["variator"].iloc[0]), "law": str(table["law"].iloc[0]),
               "ratio": ratio, "input_torque": torque, "input_speed": speed,
-              "key": str(table["key"].iloc[0]), "source": source}
+              "key": str(table["key"].iloc[0]), "source": source,
+              "cell_tolerance": float(table["cell_tolerance"].iloc[0])}
         for d in _DIRECTIONS:
             part = table[table["direction"] == d]
             if len(part) != math.prod(shape):
                 raise InputError("map file", f"{len(part)} {d} rows", f"{math.prod(shape)} rows (a full grid)")
-            for a, col in zip(_ARRAYS, ("efficiency", "normal_load_n", "max_pressure_pa", "valid", "pressure_limited"), strict=True):
+            for a, col in zip(_ARRAYS + _CELL_ARRAYS, ("efficiency", "normal_load_n", "max_pressure_pa", "valid",
+                                                         "pressure_limited", "cell_centre_error", "cell_trusted"), strict=True):
                 values = part[col].to_numpy()
-                kw[f"{a}_{d}"] = values.astype(bool if a in ("valid", "pressure_limited") else float).reshape(shape)
+                kw[f"{a}_{d}"] = values.astype(bool if a in ("valid", "pressure_limited", "cell_trusted") else float).reshape(shape)
         return cls(**kw)
 
     def to_dict(self) -> dict:
@@ -306,6 +407,8 @@ class EfficiencyMap:
             "normal_load_n": {"forward": nested(self.normal_load_forward, vf), "reverse": nested(self.normal_load_reverse, vr)},
             "max_pressure_pa": {"forward": nested(self.max_pressure_forward, vf), "reverse": nested(self.max_pressure_reverse, vr)},
             "valid": {"forward": vf.tolist(), "reverse": vr.tolist()},
+            "cell_trusted": {"forward": self.cell_trusted_forward.tolist(), "reverse": self.cell_trusted_reverse.tolist()},
+            "cell_tolerance": None if math.isnan(self.cell_tolerance) else self.cell_tolerance,
             "key": self.key,
         }
 
@@ -356,14 +459,18 @@ class EfficiencyMap:
         )
 
 
-def _inputs(variator, law, ratios, torques, speeds, options):
+def _inputs(variator, law, ratios, torques, speeds, options, cell_tolerance=DEFAULT_CELL_TOLERANCE,
+            refine=DEFAULT_REFINE_ROUNDS):
     return {"variator": variator, "law": law, "law_type": type(law).__name__, "ratios": ratios,
-            "torques": torques, "speeds": speeds, "options": options}
+            "torques": torques, "speeds": speeds, "options": options, "cell_tolerance": float(cell_tolerance),
+            "refine": int(refine)}
 
 
-def map_key(variator: Variator, law, ratios, torques, speeds, options: ModelOptions | None = None) -> str:
+def map_key(variator: Variator, law, ratios, torques, speeds, options: ModelOptions | None = None,
+            cell_tolerance: float = DEFAULT_CELL_TOLERANCE, refine: int = DEFAULT_REFINE_ROUNDS) -> str:
     """The hash that identifies a map (and its disk-cache entry)."""
-    return fingerprint("efficiency_map", _inputs(variator, law, ratios, torques, speeds, options or ModelOptions()))
+    return fingerprint("efficiency_map", _inputs(variator, law, ratios, torques, speeds, options or ModelOptions(),
+                                                 cell_tolerance, refine))
 
 
 def map_points(variator: Variator, law, ratio, input_torque, input_speed, *, reverse: bool = False,
@@ -409,10 +516,103 @@ def map_points(variator: Variator, law, ratio, input_torque, input_speed, *, rev
             "valid": valid, "pressure_limited": load.pressure_limited, "converged": converged, "gross_slip": gross}
 
 
-def _direction(variator, law, ratios, torques, speeds, reverse, options):
-    R, T, W = np.meshgrid(ratios, torques, speeds, indexing="ij")
-    points = map_points(variator, law, R, T, W, reverse=reverse, options=options)
-    return {a: points[a] for a in _ARRAYS}
+def _solve_columns(variator, law, ratios, torques, cells, speeds, reverse, options):
+    """Direct solves of whole torque columns: the nodes at ``torques`` and the centres of ``cells``.
+
+    Returns ``(nodes, centres)``: ``{torque: {array: (n_s, n_w)}}`` and
+    ``{(t_lo, t_hi): (efficiency, valid)}`` with arrays of shape (n_s - 1, n_wc); one batch.
+    """
+    parts = []
+    if len(torques):
+        parts.append(np.meshgrid(ratios, np.asarray(torques, float), speeds, indexing="ij"))
+    if len(cells):
+        lo = np.array([c[0] for c in cells])
+        hi = np.array([c[1] for c in cells])
+        rc, _, wc = _centres(ratios, np.array([1.0, 2.0]), speeds)
+        rc, wc = rc[:, 0, :], wc[:, 0, :]
+        tc = 0.5 * (lo + hi)
+        parts.append(np.broadcast_arrays(rc[:, None, :], tc[None, :, None], wc[:, None, :]))
+    flat = [np.concatenate([p[q].ravel() for p in parts]) for q in range(3)]
+    points = map_points(variator, law, *flat, reverse=reverse, options=options)
+    nodes, centres, start = {}, {}, 0
+    if len(torques):
+        shape = parts[0][0].shape
+        size = math.prod(shape)
+        block = {a: points[a][:size].reshape(shape) for a in _ARRAYS}
+        nodes = {float(t): {a: block[a][:, j, :] for a in _ARRAYS} for j, t in enumerate(torques)}
+        start = size
+    if len(cells):
+        shape = parts[-1][0].shape
+        eff = points["efficiency"][start:].reshape(shape)
+        valid = points["valid"][start:].reshape(shape)
+        centres = {c: (eff[:, q, :], valid[:, q, :]) for q, c in enumerate(cells)}
+    return nodes, centres
+
+
+def _assemble(torques, nodes, centres, cell_tolerance):
+    """The arrays of one direction on the torque axis ``torques`` from solved columns, with the cell check."""
+    out = {a: np.stack([nodes[t][a] for t in torques], axis=1) for a in _ARRAYS}
+    shape = out["valid"].shape
+    corners_valid = np.logical_and.reduce(_corners(out["valid"]))
+    if not centres:
+        out["cell_error"] = np.full(shape, np.nan)
+        out["cell_trusted"] = _pad(corners_valid, shape, False)
+        return out
+    cells = list(zip(torques[:-1], torques[1:], strict=True))
+    centre_eff = np.stack([centres[c][0] for c in cells], axis=1)
+    centre_valid = np.stack([centres[c][1] for c in cells], axis=1)
+    tc = 0.5 * (np.array(torques[:-1]) + np.array(torques[1:]))[None, :, None]
+    T = np.asarray(torques)[None, :, None]
+    with np.errstate(invalid="ignore"):
+        loss = np.where(out["valid"], (1.0 - out["efficiency"]) * T, np.nan)  # what the lookup interpolates
+        interpolated = 1.0 - np.mean(_corners(loss), axis=0) / tc  # trilinear at weights 1/2: the corner mean
+        checked = corners_valid & centre_valid
+        error = np.where(checked, np.abs(interpolated - centre_eff), np.nan)
+        trusted = checked & (error <= cell_tolerance)
+    out["cell_error"] = _pad(error, shape, np.nan)
+    out["cell_trusted"] = _pad(trusted, shape, False)
+    return out
+
+
+def _limiting_failures(part, n_cells):
+    """Torque cells whose failed check ends the trusted run of some (ratio, speed) column."""
+    trusted = part["cell_trusted"][:, :n_cells, :]
+    error = part["cell_error"][:, :n_cells, :]
+    first = np.argmin(trusted, axis=1)  # the first untrusted cell of every column (0 if all trusted)
+    ends = ~np.take_along_axis(trusted, first[:, None, :], axis=1)[:, 0, :]
+    failed = np.take_along_axis(np.isfinite(error), first[:, None, :], axis=1)[:, 0, :] & ends
+    return set(first[failed].tolist())
+
+
+def _solve_grid(variator, law, ratios, torques, speeds, options, cell_tolerance, refine):
+    """Both directions on a torque axis refined where the cell check fails: ``(torques, arrays)``.
+
+    Each of at most ``refine`` rounds inserts the mid-point of every torque cell whose failed
+    check ends the trusted run of some (ratio, speed) column (a kink of the law, such as the
+    pressure cap or the preload knee, lies there), solving only the new nodes and cells.
+    """
+    torques = [float(t) for t in torques]
+    check = math.isfinite(cell_tolerance) and len(torques) > 1
+    nodes = {d: {} for d in _DIRECTIONS}
+    centres = {d: {} for d in _DIRECTIONS}
+    new_torques = list(torques)
+    for round_ in range(refine + 1):
+        cells = list(zip(torques[:-1], torques[1:], strict=True)) if check else []
+        for d in _DIRECTIONS:
+            todo = [c for c in cells if c not in centres[d]]
+            n, c = _solve_columns(variator, law, ratios, new_torques, todo, speeds, d == "reverse", options)
+            nodes[d].update(n)
+            centres[d].update(c)
+        parts = {d: _assemble(torques, nodes[d], {c: centres[d][c] for c in cells}, cell_tolerance)
+                 for d in _DIRECTIONS}
+        if not check or round_ == refine:
+            break
+        split = set().union(*(_limiting_failures(parts[d], len(cells)) for d in _DIRECTIONS))
+        if not split:
+            break
+        new_torques = [0.5 * (torques[j] + torques[j + 1]) for j in sorted(split)]
+        torques = sorted(torques + new_torques)
+    return np.array(torques), parts
 
 
 def compute_efficiency_map(
@@ -423,6 +623,8 @@ def compute_efficiency_map(
     torques=None,
     speeds=None,
     options: ModelOptions | None = None,
+    cell_tolerance: float = DEFAULT_CELL_TOLERANCE,
+    refine: int = DEFAULT_REFINE_ROUNDS,
 ) -> EfficiencyMap:
     """The efficiency map of ``variator`` under ``law``, from the disk cache or computed (and stored).
 
@@ -438,12 +640,24 @@ def compute_efficiency_map(
     speeds : array_like, optional
         Input speed nodes, > 0, increasing (default :data:`DEFAULT_SPEEDS_RPM`). [rad/s]
     options : ModelOptions, optional
+    cell_tolerance : float, optional
+        The a-posteriori check: a cell is trusted if the interpolated efficiency at its centre
+        is within this of the direct solve there (and its corners are valid); ``inf`` skips
+        the check (the cells with valid corners are trusted). [-]
+    refine : int, optional
+        Rounds of torque refinement: each inserts the mid-point of every torque cell whose
+        failed check limits the capacity of some (ratio, speed) column. The map's torque axis
+        is then the given nodes plus the inserted ones; 0 keeps the given nodes.
 
     Returns
     -------
     EfficiencyMap
     """
     options = options or ModelOptions()
+    if isinstance(cell_tolerance, bool) or not isinstance(cell_tolerance, (int, float)) or not cell_tolerance > 0:
+        raise InputError("cell_tolerance", cell_tolerance, "a number > 0 (inf: no check)")
+    if isinstance(refine, bool) or not isinstance(refine, int) or refine < 0:
+        raise InputError("refine", refine, "an integer >= 0 (rounds of torque refinement)")
     d_ratios, d_torques, d_speeds = default_axes(variator)
     ratios = d_ratios if ratios is None else _axis("ratios", ratios)
     torques = d_torques if torques is None else _axis("torques (N m)", torques)
@@ -453,20 +667,22 @@ def compute_efficiency_map(
     variator.tilt_angle(ratios)  # validates the ratio range before any work
     if not callable(getattr(law, "normal_load", None)):
         raise InputError("law", law, "a clamping law (optimal, proportional or cam)")
-    inputs = _inputs(variator, law, ratios, torques, speeds, options)
+    inputs = _inputs(variator, law, ratios, torques, speeds, options, cell_tolerance, refine)
 
     def compute():
-        out = {}
+        axis, parts = _solve_grid(variator, law, ratios, torques, speeds, options, float(cell_tolerance), refine)
+        out = {"input_torque": axis}
         for d in _DIRECTIONS:
-            part = _direction(variator, law, ratios, torques, speeds, d == "reverse", options)
-            out.update({f"{a}_{d}": v for a, v in part.items()})
+            out.update({f"{a}_{d}": v for a, v in parts[d].items()})
         return out
 
     arrays = cached_arrays("efficiency_map", inputs, compute)
     return EfficiencyMap(
-        variator=variator.name, law=law.name, ratio=ratios, input_torque=torques, input_speed=speeds,
-        **{f"{a}_{d}": (arrays[f"{a}_{d}"].astype(bool) if a in ("valid", "pressure_limited") else arrays[f"{a}_{d}"])
-           for d in _DIRECTIONS for a in _ARRAYS},
+        variator=variator.name, law=law.name, ratio=ratios, input_torque=arrays["input_torque"], input_speed=speeds,
+        **{f"{a}_{d}": (arrays[f"{a}_{d}"].astype(bool) if a in ("valid", "pressure_limited", "cell_trusted")
+                        else arrays[f"{a}_{d}"])
+           for d in _DIRECTIONS for a in _ARRAYS + _CELL_ARRAYS},
+        cell_tolerance=float(cell_tolerance),
         key=fingerprint("efficiency_map", inputs),
         source=f"toroidal.variator.efficiency_map.compute_efficiency_map({variator.name!r}, {law!r})",
     )
@@ -487,7 +703,8 @@ def load_or_compute_map(path, variator: Variator, law, **kwargs) -> EfficiencyMa
                   d_ratios if kwargs.get("ratios") is None else _axis("ratios", kwargs["ratios"]),
                   d_torques if kwargs.get("torques") is None else _axis("torques (N m)", kwargs["torques"]),
                   d_speeds if kwargs.get("speeds") is None else _axis("speeds (rad/s)", kwargs["speeds"]),
-                  options)
+                  options, kwargs.get("cell_tolerance", DEFAULT_CELL_TOLERANCE),
+                  kwargs.get("refine", DEFAULT_REFINE_ROUNDS))
     if path.is_file():
         try:
             found = EfficiencyMap.load(path)

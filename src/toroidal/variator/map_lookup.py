@@ -2,12 +2,15 @@
 
 A map table is a flat sequence of ``n_s * n_t * n_w`` values, index ``(i n_t + j) n_w + k``
 over (ratio, torque, speed) nodes. The ratio axis is interpolated linearly (in O(1) when its
-nodes are uniform, ``inv_step > 0``); the torque and speed axes linearly in the logarithm of
-the value (the callers pass ``log`` nodes and ``log`` arguments): the efficiency varies about
-evenly per decade of torque and speed. Arguments outside an axis are clamped to its end
-nodes. An axis of one node is constant (the article's single curve has one torque and one
-speed node). The functions are written for :func:`numba.njit` and for CPython alike: no
-numpy calls, only indexing and arithmetic.
+nodes are uniform, ``inv_step > 0``), the torque axis linearly in the torque (the table then
+holds the loss torque, exact where the loss is affine in the torque), the speed axis linearly
+in the logarithm of the speed (the callers pass ``log`` nodes and ``log`` arguments).
+Arguments outside an axis are clamped to its end nodes. An axis of one node is constant (the
+article's single curve has one torque and one speed node). The capacity table holds one
+torque per (ratio cell, speed cell): below it every cell of the torque axis is trusted
+(:meth:`toroidal.variator.efficiency_map.EfficiencyMap.cell_capacity`). The functions are
+written for :func:`numba.njit` and for CPython alike: no numpy calls, only indexing and
+arithmetic.
 """
 
 from __future__ import annotations
@@ -75,25 +78,25 @@ def trilinear(table, n_t, n_w, i, a, j, b, k, c):
 
 
 def cell_capacity(capacity, n_w, i, k):
-    """Smallest torque capacity of the four (ratio, speed) corners of a cell (flat ``n_s * n_w`` table).
+    """Torque capacity of the (ratio cell ``i``, speed cell ``k``): a flat ``(n_s - 1) * max(n_w - 1, 1)`` table.
 
-    Below it every torque of the cell lies on valid map points at all eight corners.
+    Below it the lookup reads only trusted cells (every corner valid, the a-posteriori check at
+    the cell centre passed).
     """
-    k1 = k + 1 if n_w > 1 else k
-    return min(capacity[i * n_w + k], capacity[i * n_w + k1],
-               capacity[(i + 1) * n_w + k], capacity[(i + 1) * n_w + k1])
+    return capacity[i * (n_w - 1 if n_w > 1 else 1) + k]
 
 
-def efficiency_at(table, n_t, n_w, i, a, torque, log_t, k, c):
+def efficiency_at(table, n_t, n_w, i, a, torque, torque_nodes, k, c):
     """Efficiency in ratio cell (i, a) and speed cell (k, c) at ``torque`` [N m].
 
-    With a torque axis the table holds the loss torque :math:`(1-\\nu)T` [N m] (nearly
-    constant where a preload dominates, nearly proportional to the torque elsewhere:
-    smoother than :math:`\\nu`, which falls as :math:`1/T` at a fixed loss); the torque is
-    clamped to the axis and :math:`\\nu = 1 - L/T`. With one torque node the table is :math:`\\nu`.
+    With a torque axis the table holds the loss torque :math:`L = (1-\\nu)T` [N m], interpolated
+    linearly in the torque (exact where :math:`L` is affine in :math:`T`: a constant loss where a
+    preload dominates, a loss proportional to the torque at a fixed torque coefficient, and
+    their sum under a cam loader); the torque is clamped to the axis and
+    :math:`\\nu = 1 - L/T`. With one torque node the table is :math:`\\nu`.
     """
     if n_t == 1:
         return trilinear(table, n_t, n_w, i, a, 0, 0.0, k, c)
-    t = min(max(torque, math.exp(log_t[0])), math.exp(log_t[n_t - 1]))
-    j, b = locate(math.log(t), log_t, 0.0)
+    t = min(max(torque, torque_nodes[0]), torque_nodes[n_t - 1])
+    j, b = locate(t, torque_nodes, 0.0)
     return 1.0 - trilinear(table, n_t, n_w, i, a, j, b, k, c) / t
