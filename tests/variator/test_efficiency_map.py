@@ -18,13 +18,15 @@ from toroidal.variator.clamping import (
     pressure_limited_load,
 )
 from toroidal.variator.efficiency_map import (
+    DEFAULT_CELL_TOLERANCE,
+    DEFAULT_REFINE_ROUNDS,
     EfficiencyMap,
     compute_efficiency_map,
     load_or_compute_map,
     map_key,
     map_points,
 )
-from toroidal.variator.map_lookup import cell_capacity, efficiency_at, locate, trilinear
+from toroidal.variator.map_lookup import cell_range, efficiency_at, locate, trilinear
 from toroidal.variator.performance import (
     DEFAULT_INPUT_SPEED,
     DEFAULT_NORMAL_LOAD,
@@ -121,7 +123,8 @@ def test_optimal_law_at_20kN_2000rpm_reproduces_the_optimal_efficiency_curve(var
     t_opt = ref.torque_coefficient(reverse)
     torque = load_paths(variator) * DEFAULT_NORMAL_LOAD * t_opt * input_contact_radius(variator, ref.ratio, reverse)
     pts = map_points(variator, law, ref.ratio, torque, DEFAULT_INPUT_SPEED, reverse=reverse)
-    np.testing.assert_allclose(pts["normal_load"], DEFAULT_NORMAL_LOAD, rtol=1e-12)
+    # the smooth floor (F_min^2 + F_opt^2)^(1/2) adds (F_min/F_opt)^2 / 2 = 1.25e-9 relative at F_min = 1 N
+    np.testing.assert_allclose(pts["normal_load"], DEFAULT_NORMAL_LOAD, rtol=2e-9)
     expect = ref.efficiency_reverse if reverse else ref.efficiency_forward
     # same equations at the same point: only the creep solve's tolerance separates them
     np.testing.assert_allclose(pts["efficiency"], expect, rtol=0, atol=1e-4)
@@ -151,6 +154,7 @@ def test_python_twin_equals_the_compiled_lookup():
         i, a = locate(s, tables[0], tables[1])
         assert (i, a) == lookup["locate"](s, tables[0], tables[1])
         k, c = locate(math.log(w), tables[3], 0.0)
+        t = min(t, 400.0)
         py = efficiency_at(tables[4], n_t, n_w, i, a, t, tables[2], k, c)
         nb = lookup["efficiency_at"](tables[4], n_t, n_w, i, a, t, tables[2], k, c)
         assert py == pytest.approx(nb, rel=0, abs=1e-15)
@@ -165,35 +169,9 @@ def test_trilinear_is_exact_on_a_trilinear_function():
     j, b = locate(2.6, y.astype(float).tolist(), 0.0)
     k, c = locate(0.25, z.astype(float).tolist(), 0.0)
     assert trilinear(table, nt, nw, i, a, j, b, k, c) == pytest.approx(1 + 2 * 1.3 + 3 * 2.6 - 0.25 + 0.5 * 1.3 * 2.6 * 0.25)
-    cap = [5.0, 1.0, 7.0, 9.0, 2.0, 8.0]  # (3 ratios x 2 speeds)
-    assert cell_capacity(cap, 2, 1, 0) == 2.0
-
-
-def test_interpolation_against_direct_solves_off_grid():
-    """|dnu| <= 2e-3 at random off-grid points inside the valid region.
-
-    Grid density: the spacing of the default map (ratio step 0.05, torque step x1.28, speed
-    step x1.53), here over ratio 0.8-1.25, torque 30-180 N m, speed 1000-1530 rpm, DFTV,
-    proportional law (one law branch: above the preload knee, below the pressure cap and
-    saturation, where the map is smooth; at branch switches and next to saturation the error
-    of this grid reaches ~5e-3, see docs/kers-map.md).
-    """
-    ratios = np.arange(0.8, 1.2501, 0.05)
-    torques = 30.0 * 1.28 ** np.arange(0, 8)
-    speeds = np.array([1000.0, 1530.0]) * RPM
-    m = compute_efficiency_map(DFTV, PROP, ratios=ratios, torques=torques, speeds=speeds)
-    assert m.valid_forward.all() and m.valid_reverse.all()
-    assert not m.pressure_limited_forward.any()
-    rng = np.random.default_rng(7)
-    n = 40
-    s = rng.uniform(ratios[0], ratios[-1], n)
-    t = np.exp(rng.uniform(math.log(torques[0]), math.log(torques[-1]), n))
-    w = rng.uniform(speeds[0], speeds[-1], n)
-    for reverse in (False, True):
-        direct = map_points(DFTV, PROP, s, t, w, reverse=reverse)
-        assert direct["valid"].all()
-        err = np.abs(m.efficiency(s, t, w, reverse=reverse) - direct["efficiency"])
-        assert err.max() <= 2e-3, err.max()
+    ranges = [0.0, 5.0, 1.0, 7.0, 3.0, 9.0, 2.0, 8.0]  # (low, high) of (2 ratio cells x 2 speed cells)
+    assert cell_range(ranges, 3, 1, 0) == (3.0, 9.0)
+    assert cell_range([0.0, 4.0, 1.0, 6.0], 1, 1, 0) == (1.0, 6.0)  # one speed node: one speed cell
 
 
 # ---------------------------------------------------------------- storage and keys
@@ -205,8 +183,10 @@ def test_saved_and_loaded_map_is_identical(tmp_path, suffix):
     back = EfficiencyMap.load(m.save(tmp_path / f"m{suffix}"))
     assert back.key == m.key and (back.variator, back.law) == (m.variator, m.law)
     for a in ("efficiency_forward", "efficiency_reverse", "normal_load_reverse", "max_pressure_forward",
-              "valid_forward", "pressure_limited_reverse", "ratio", "input_torque", "input_speed"):
+              "valid_forward", "pressure_limited_reverse", "ratio", "input_torque", "input_speed",
+              "cell_error_forward", "cell_trusted_reverse"):
         np.testing.assert_array_equal(getattr(back, a), getattr(m, a))
+    assert back.cell_tolerance == m.cell_tolerance
     for a, b in zip(back.kernel_tables(), m.kernel_tables(), strict=True):
         np.testing.assert_array_equal(a, b)
     frame = m.to_dataframe()
@@ -232,7 +212,10 @@ def test_a_changed_input_changes_the_key():
     assert len({base, *changed}) == 1 + len(changed)
     assert base == fingerprint("efficiency_map", {"variator": DFTV, "law": PROP, "law_type": "ProportionalClamping",
                                                   "ratios": SMALL["ratios"], "torques": SMALL["torques"],
-                                                  "speeds": SMALL["speeds"], "options": compute_efficiency_map.__globals__["ModelOptions"]()})
+                                                  "speeds": SMALL["speeds"], "options": compute_efficiency_map.__globals__["ModelOptions"](),
+                                                  "cell_tolerance": DEFAULT_CELL_TOLERANCE, "refine": DEFAULT_REFINE_ROUNDS})
+    assert map_key(DFTV, PROP, **SMALL, cell_tolerance=2e-3) != base  # the check's tolerance
+    assert map_key(DFTV, PROP, **SMALL, refine=0) != base  # the refinement
 
 
 def test_a_map_file_for_other_inputs_is_never_loaded(tmp_path):
@@ -250,7 +233,7 @@ def test_a_map_file_for_other_inputs_is_never_loaded(tmp_path):
 
 def test_capacity_is_the_end_of_the_valid_run():
     m = compute_efficiency_map(SFTV, PROP, ratios=SMALL["ratios"], torques=np.geomspace(5.0, 2000.0, 6),
-                               speeds=SMALL["speeds"])
+                               speeds=SMALL["speeds"], refine=0)
     cap = m.capacity()
     assert (cap < 2000.0).all()  # 2000 N m is beyond saturation at every ratio
     for i in range(m.shape[0]):

@@ -147,8 +147,9 @@ class KersProblem:
             limits = StepLimits(w_min, w_max, s_min, s_max, tfm)
             return stepper.strategy_period(self.strategy, limits, dt, w2, demand, energy, chain, *outs)
         recovery_fraction, boost_fraction = self.strategy.kernel_parameters()
+        control = stepper.GreedyControl(float(w_min), float(w_max), float(recovery_fraction), float(boost_fraction))
         greedy = stepper.get_kernels(self.backend)[1]
-        return greedy(dt, w2, demand, energy, chain, w_min, w_max, float(recovery_fraction), float(boost_fraction), *outs)
+        return greedy(dt, w2, demand, energy, chain, control, *outs)
 
     def _outputs(self):
         n = self._n

@@ -19,10 +19,17 @@ docs/kers-map.md) at the step's ratio, the torque on the power-input disc and it
 recovery reads the forward map at :math:`(s_r, T, \\omega_A)`, boost the reverse map at
 :math:`(s_r, T_B, \\omega_B)` with :math:`\\omega_B = \\omega_f/\\tau_{FM}` and
 :math:`T_B = T\\omega_A/(\\nu_r\\omega_B)` (three fixed-point passes). The torque is limited to the
-map's capacity of the (ratio, speed) cell, so that every lookup is on valid points; the
-propshaft energy refused by the torque capacities (clutch and map) is booked as
+top of the map's trusted torque range of the (ratio, speed) cell (and refused below its
+bottom), so that every lookup is on trusted cells; the propshaft energy refused by the torque
+capacities (clutch and map) is booked as
 ``capacity_limited``. The article's single curve is a map with one torque and one speed node:
-the lookup is then the linear interpolation in the ratio of the article's model.
+the lookup is then the linear interpolation in the ratio of the article's model, and the step
+takes a fast path (no fixed point on the torque, no logarithm of the speed).
+
+One period loop (:func:`_period`) serves every controller: the greedy strategy as a kernel
+(compiled with numba, or in CPython) and any strategy object (CPython,
+:func:`strategy_period`). The kernels take and return named structures (:data:`Chain`,
+:data:`GreedyControl`, :data:`Step`, :data:`PeriodTotals`: namedtuples, which numba accepts).
 
 Two implementations of one source: the plain-Python functions below (the readable reference,
 run on Python floats and lists) and, when :mod:`numba` is installed, the same functions
@@ -37,10 +44,25 @@ from __future__ import annotations
 import functools
 import math
 import types
+from collections import namedtuple
 
 from toroidal.variator import map_lookup
 
-__all__ = ["BACKENDS", "BOOST", "IDLE", "MODE_NAMES", "RECOVER", "chain_parameters", "default_backend", "get_kernels"]
+__all__ = [
+    "BACKENDS",
+    "BOOST",
+    "IDLE",
+    "MODE_NAMES",
+    "RECOVER",
+    "Chain",
+    "GreedyControl",
+    "PeriodTotals",
+    "Step",
+    "chain_parameters",
+    "default_backend",
+    "get_kernels",
+    "strategy_period",
+]
 
 #: Step modes recorded in the history.
 IDLE, RECOVER, BOOST = 0, 1, 2
@@ -55,10 +77,35 @@ BACKENDS = ("python", "numba")
 #: efficiency depends on the torque); each pass shrinks the mismatch by |d ln nu / d ln T| < ~0.3.
 HEAD_PASSES = 4
 
+# Named structures of the kernels (numba accepts namedtuples as arguments and builds them).
+#: The driveline and the map as every step needs them (:func:`chain_parameters`). Energies [J],
+#: ``two_over_j`` [1/(kg m^2)], ``loss_c`` the five flywheel loss coefficients, ``tfm`` and
+#: ``eta_fm`` the final multiplier, ``s_min``/``s_max`` the ratio range, ``capacity`` the clutch
+#: torque capacity [N m]; then the tables of
+#: :meth:`~toroidal.variator.efficiency_map.EfficiencyMap.kernel_tables`.
+Chain = namedtuple("Chain", (
+    "two_over_j", "e_min", "e_max", "loss_c", "tfm", "eta_fm", "s_min", "s_max", "capacity",
+    "nodes", "inv_step", "torque_nodes", "log_w", "fwd", "rev", "range_fwd", "range_rev",
+))
+#: What one step did: torque [N m] (< 0 recovery), ratio, mode, the flywheel energy after it and
+#: the energies it booked [J], and the variator efficiency used (NaN when idle).
+Step = namedtuple("Step", (
+    "torque", "ratio", "mode", "energy", "recovered", "delivered", "variator_loss", "multiplier_loss",
+    "slip_loss", "flywheel_loss", "capacity_limited", "efficiency",
+))
+#: Totals of one period [J].
+PeriodTotals = namedtuple("PeriodTotals", (
+    "end_energy", "recovered", "delivered", "variator_loss", "multiplier_loss", "slip_loss",
+    "flywheel_loss", "capacity_limited",
+))
+#: Parameters of :class:`~toroidal.kers.strategy.GreedyChargeSustaining` in the compiled loop:
+#: flywheel speed window [rad/s] and the shares of the demand asked in recovery and boost.
+GreedyControl = namedtuple("GreedyControl", ("w_min", "w_max", "recovery_fraction", "boost_fraction"))
+
 
 #: Lookup kernels; the compiled path rebinds these names to their compiled versions.
 _locate = map_lookup.locate
-_cell_capacity = map_lookup.cell_capacity
+_cell_range = map_lookup.cell_range
 _efficiency = map_lookup.efficiency_at
 
 
@@ -74,181 +121,206 @@ def _flywheel_loss(energy, dt, two_over_j, coefficients):
     return min(loss, energy)
 
 
+def _speed_cell(w, log_w):
+    """(k, c) of speed ``w`` [rad/s] on the map's log-speed axis; (0, 0) for one node (no log)."""
+    if len(log_w) == 1:
+        return 0, 0.0
+    return _locate(math.log(w) if w > 0.0 else -math.inf, log_w, 0.0)
+
+
+def _idle(energy, loss, limited):
+    return Step(0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss, limited, math.nan)
+
+
 def _exchange(torque_req, ratio_req, demand, w2, dt, energy, chain):
-    """One step of physics for a requested torque and ratio.
+    """One step of physics for a requested torque and ratio: a :data:`Step`.
 
-    ``chain`` is the tuple of :func:`chain_parameters`. Returns (torque, ratio, mode,
-    new_energy, recovered, delivered, variator_loss, multiplier_loss, slip_loss,
-    flywheel_loss, capacity_limited, efficiency), energies in J.
+    ``chain`` is the :data:`Chain` of :func:`chain_parameters`. The torque is limited to the
+    clutch capacity and to the top of the map's trusted range of the (ratio, speed) cell, and
+    refused (idle) below its bottom; what that refuses is booked as ``capacity_limited``. With
+    one torque node (the article's curve) the efficiency does not depend on the torque: no
+    fixed-point pass runs, and with one speed node no logarithm is taken.
     """
-    (two_over_j, e_min, e_max, loss_c, tfm, eta_fm, s_min, s_max, capacity,
-     nodes, inv_step, log_t, log_w, fwd, rev, cap_fwd, cap_rev) = chain
-    loss = _flywheel_loss(energy, dt, two_over_j, loss_c)
-    n_t = len(log_t)
-    n_w = len(log_w)
-    if w2 > 0.0 and torque_req != 0.0 and not math.isnan(ratio_req):
-        wf = math.sqrt(two_over_j * energy)
-        s = min(max(ratio_req, s_min), s_max)
-        wa = wf / (tfm * s)
-        if abs(wa - w2) <= LOCK_RTOL * w2:
-            wa = w2
-        i, a = _locate(s, nodes, inv_step)
-        if torque_req < 0.0 and demand < 0.0 and wa <= w2:
-            asked = min(-torque_req, -demand)
-            k, c = _locate(math.log(wa) if wa > 0.0 else -math.inf, log_w, 0.0)
-            allowed = min(capacity, _cell_capacity(cap_fwd, n_w, i, k))
-            tm = min(asked, allowed)
-            head = e_max - energy + loss
-            if tm > 0.0 and head > ENERGY_RTOL * e_max:
-                nu = _efficiency(fwd, n_t, n_w, i, a, tm, log_t, k, c)
-                per_torque = wa * nu * eta_fm * dt
-                if tm * per_torque > head:  # flywheel full: fixed point on the torque that fills it
-                    for _ in range(HEAD_PASSES):
-                        tm = min(head / per_torque, allowed)
-                        nu = _efficiency(fwd, n_t, n_w, i, a, tm, log_t, k, c)
-                        per_torque = wa * nu * eta_fm * dt
+    loss = _flywheel_loss(energy, dt, chain.two_over_j, chain.loss_c)
+    n_t = len(chain.torque_nodes)
+    n_w = len(chain.log_w)
+    passes = HEAD_PASSES if n_t > 1 else 0  # nu independent of the torque: no fixed point
+    if not (w2 > 0.0 and torque_req != 0.0 and not math.isnan(ratio_req)):
+        return _idle(energy, loss, 0.0)
+    wf = math.sqrt(chain.two_over_j * energy)
+    s = min(max(ratio_req, chain.s_min), chain.s_max)
+    wa = wf / (chain.tfm * s)
+    if abs(wa - w2) <= LOCK_RTOL * w2:
+        wa = w2
+    i, a = _locate(s, chain.nodes, chain.inv_step)
+    eta_fm = chain.eta_fm
+    tn = chain.torque_nodes
+    if torque_req < 0.0 and demand < 0.0 and wa <= w2:
+        table = chain.fwd
+        asked = min(-torque_req, -demand)
+        k, c = _speed_cell(wa, chain.log_w)
+        low, high = _cell_range(chain.range_fwd, n_w, i, k)
+        allowed = min(chain.capacity, high)
+        tm = min(asked, allowed)
+        head = chain.e_max - energy + loss
+        if tm > 0.0 and head > ENERGY_RTOL * chain.e_max:
+            nu = _efficiency(table, n_t, n_w, i, a, tm, tn, k, c)
+            per_torque = wa * nu * eta_fm * dt
+            if tm * per_torque > head:  # flywheel full: fixed point on the torque that fills it
+                for _ in range(passes):
                     tm = min(head / per_torque, allowed)
-                limited = (asked - tm) * w2 * dt if tm >= allowed else 0.0
-                e_prop = tm * w2 * dt
-                e_a = tm * wa * dt
-                e_b = e_a * nu
-                e_f = e_b * eta_fm
-                return (-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f,
+                    nu = _efficiency(table, n_t, n_w, i, a, tm, tn, k, c)
+                    per_torque = wa * nu * eta_fm * dt
+                tm = min(head / per_torque, allowed)
+            limited = (asked - tm) * w2 * dt if tm >= allowed else 0.0
+            if tm < low:  # below the trusted range of the map: refused
+                return _idle(energy, loss, limited + tm * w2 * dt)
+            e_prop = tm * w2 * dt
+            e_a = tm * wa * dt
+            e_b = e_a * nu
+            e_f = e_b * eta_fm
+            return Step(-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f,
                         e_prop - e_a, loss, limited, nu)
-            if tm < asked and head > ENERGY_RTOL * e_max:
-                return (0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss,
-                        (asked - tm) * w2 * dt, math.nan)
-        elif torque_req > 0.0 and demand > 0.0 and wa >= w2:
-            asked = min(torque_req, demand)
-            wb = wf / tfm  # disc B, the power-input disc of the boost
-            k, c = _locate(math.log(wb), log_w, 0.0)
-            cap_b = _cell_capacity(cap_rev, n_w, i, k)
-            allowed = capacity
-            if cap_b < math.inf:
-                allowed = min(allowed, _efficiency(rev, n_t, n_w, i, a, cap_b, log_t, k, c) * cap_b * wb / wa)
-            tm = min(asked, allowed)
-            avail = energy - loss - e_min
-            if tm > 0.0 and avail > ENERGY_RTOL * e_max:
-                nu = 1.0
-                for _ in range(3):
-                    nu = _efficiency(rev, n_t, n_w, i, a, min(tm * wa / (wb * nu), cap_b), log_t, k, c)
-                per_torque = wa * dt / (nu * eta_fm)
-                if tm * per_torque > avail:  # flywheel empty: fixed point on the torque that empties it
-                    for _ in range(HEAD_PASSES):
-                        tm = min(avail / per_torque, allowed)
-                        nu = _efficiency(rev, n_t, n_w, i, a, min(tm * wa / (wb * nu), cap_b), log_t, k, c)
-                        per_torque = wa * dt / (nu * eta_fm)
+        if tm < asked and head > ENERGY_RTOL * chain.e_max:
+            return _idle(energy, loss, (asked - tm) * w2 * dt)
+    elif torque_req > 0.0 and demand > 0.0 and wa >= w2:
+        table = chain.rev
+        asked = min(torque_req, demand)
+        wb = wf / chain.tfm  # disc B, the power-input disc of the boost
+        k, c = _speed_cell(wb, chain.log_w)
+        low_b, cap_b = _cell_range(chain.range_rev, n_w, i, k)
+        allowed = chain.capacity
+        if cap_b < math.inf:
+            allowed = min(allowed, _efficiency(table, n_t, n_w, i, a, cap_b, tn, k, c) * cap_b * wb / wa)
+        tm = min(asked, allowed)
+        avail = energy - loss - chain.e_min
+        if tm > 0.0 and avail > ENERGY_RTOL * chain.e_max:
+            nu = _efficiency(table, n_t, n_w, i, a, tm * wa / wb, tn, k, c)
+            for _ in range(passes - 1):  # T_B = T w_A / (nu w_B)
+                nu = _efficiency(table, n_t, n_w, i, a, min(tm * wa / (wb * nu), cap_b), tn, k, c)
+            per_torque = wa * dt / (nu * eta_fm)
+            if tm * per_torque > avail:  # flywheel empty: fixed point on the torque that empties it
+                for _ in range(passes):
                     tm = min(avail / per_torque, allowed)
-                limited = (asked - tm) * w2 * dt if tm >= allowed else 0.0
-                e_prop = tm * w2 * dt
-                e_a = tm * wa * dt
-                e_b = e_a / nu
-                e_f = e_b / eta_fm
-                return (tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b,
+                    nu = _efficiency(table, n_t, n_w, i, a, min(tm * wa / (wb * nu), cap_b), tn, k, c)
+                    per_torque = wa * dt / (nu * eta_fm)
+                tm = min(avail / per_torque, allowed)
+            limited = (asked - tm) * w2 * dt if tm >= allowed else 0.0
+            if tm * wa / (wb * nu) < low_b:  # below the trusted range of the map: refused
+                return _idle(energy, loss, limited + tm * w2 * dt)
+            e_prop = tm * w2 * dt
+            e_a = tm * wa * dt
+            e_b = e_a / nu
+            e_f = e_b / eta_fm
+            return Step(tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b,
                         e_a - e_prop, loss, limited, nu)
-            if tm < asked and avail > ENERGY_RTOL * e_max:
-                return (0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss,
-                        (asked - tm) * w2 * dt, math.nan)
-    return (0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss, 0.0, math.nan)
+        if tm < asked and avail > ENERGY_RTOL * chain.e_max:
+            return _idle(energy, loss, (asked - tm) * w2 * dt)
+    return _idle(energy, loss, 0.0)
 
 
-def _greedy_period(
-    time_step, propshaft_speed, demand_torque, energy, chain, w_min, w_max,
-    recovery_fraction, boost_fraction, out_torque, out_ratio, out_mode, out_energy, out_efficiency,
+def _greedy_command(control, demand, w2, wf, chain):
+    """:class:`~toroidal.kers.strategy.GreedyChargeSustaining` as a kernel: (torque, ratio) asked."""
+    required = wf / (chain.tfm * w2)
+    if demand < 0.0:
+        if wf < control.w_max and required <= chain.s_max:
+            return demand * control.recovery_fraction, max(required, chain.s_min)
+    elif wf > control.w_min and required >= chain.s_min:
+        return demand * control.boost_fraction, min(required, chain.s_max)
+    return 0.0, math.nan
+
+
+def _strategy_command(control, demand, w2, wf, chain):
+    """Any :class:`~toroidal.kers.strategy.ControlStrategy`: ``control`` is (strategy, StepLimits)."""
+    command = control[0].command(demand, w2, wf, control[1])
+    return float(command[0]), float(command[1])
+
+
+#: The command of the period loop; each build of :func:`_period` binds its own.
+_command = _greedy_command
+
+
+def _period(
+    time_step, propshaft_speed, demand_torque, energy, chain, control,
+    out_torque, out_ratio, out_mode, out_energy, out_efficiency,
 ):
-    """One period under :class:`GreedyChargeSustaining`; fills the ``out_*`` sequences.
+    """One period of steps; fills the ``out_*`` sequences; returns :data:`PeriodTotals`.
 
-    Returns (final_energy, recovered, delivered, variator_loss, multiplier_loss,
-    slip_loss, flywheel_loss, capacity_limited).
+    The controller is ``_command(control, demand, w2, wf, chain)``, asked at every moving,
+    non-zero-demand step: the greedy kernel (compiled or not) or any strategy object (Python).
     """
-    two_over_j = chain[0]
-    loss_c = chain[3]
-    tfm = chain[4]
-    s_min = chain[6]
-    s_max = chain[7]
     recovered = delivered = var_loss = fm_loss = slip = fw_loss = limited = 0.0
     for k in range(len(time_step)):
         out_energy[k] = energy
         demand = demand_torque[k]
         w2 = propshaft_speed[k]
-        dt = time_step[k]
         torque_req = 0.0
         ratio_req = math.nan
         if demand != 0.0 and w2 > 0.0:
-            wf = math.sqrt(two_over_j * energy)
-            required = wf / (tfm * w2)
-            if demand < 0.0:
-                if wf < w_max and required <= s_max:
-                    torque_req = demand * recovery_fraction
-                    ratio_req = max(required, s_min)
-            elif wf > w_min and required >= s_min:
-                torque_req = demand * boost_fraction
-                ratio_req = min(required, s_max)
-        if torque_req == 0.0:
-            loss = _flywheel_loss(energy, dt, two_over_j, loss_c)
-            energy -= loss
-            fw_loss += loss
-            out_torque[k] = 0.0
-            out_ratio[k] = math.nan
-            out_mode[k] = IDLE
-            out_efficiency[k] = math.nan
-            continue
-        r = _exchange(torque_req, ratio_req, demand, w2, dt, energy, chain)
-        out_torque[k] = r[0]
-        out_ratio[k] = r[1]
-        out_mode[k] = r[2]
-        out_efficiency[k] = r[11]
-        energy = r[3]
-        recovered += r[4]
-        delivered += r[5]
-        var_loss += r[6]
-        fm_loss += r[7]
-        slip += r[8]
-        fw_loss += r[9]
-        limited += r[10]
-    return energy, recovered, delivered, var_loss, fm_loss, slip, fw_loss, limited
+            torque_req, ratio_req = _command(control, demand, w2, math.sqrt(chain.two_over_j * energy), chain)
+        r = _exchange(torque_req, ratio_req, demand, w2, time_step[k], energy, chain)
+        out_torque[k] = r.torque
+        out_ratio[k] = r.ratio
+        out_mode[k] = r.mode
+        out_efficiency[k] = r.efficiency
+        energy = r.energy
+        recovered += r.recovered
+        delivered += r.delivered
+        var_loss += r.variator_loss
+        fm_loss += r.multiplier_loss
+        slip += r.slip_loss
+        fw_loss += r.flywheel_loss
+        limited += r.capacity_limited
+    return PeriodTotals(energy, recovered, delivered, var_loss, fm_loss, slip, fw_loss, limited)
 
 
 #: The step kernels, in dependency order (each calls only those before it).
-_KERNELS = ("_flywheel_loss", "_exchange", "_greedy_period")
+_KERNELS = ("_flywheel_loss", "_speed_cell", "_idle", "_exchange", "_greedy_command", "_strategy_command")
 
 
-def _make(jit):
-    """``(exchange, greedy_period)`` built with ``jit`` (identity for the Python reference).
+def _rebuild(f, namespace, jit):
+    return jit(types.FunctionType(f.__code__, namespace, f.__name__, f.__defaults__))
 
-    For a compiler, every kernel is re-created with a namespace in which the names it calls
-    are the compiled kernels (no closures: numba's on-disk cache then holds across processes).
+
+def _make(jit, command="_greedy_command"):
+    """``(exchange, period)`` built with ``jit`` (identity for the Python reference).
+
+    ``period`` is :func:`_period` with ``_command`` bound to ``command``. For a compiler,
+    every kernel is re-created with a namespace in which the names it calls are the compiled
+    kernels (no closures: numba's on-disk cache then holds across processes).
     """
     if jit is _identity:
-        return _exchange, _greedy_period
+        namespace = dict(globals())
+        namespace["_command"] = globals()[command]
+        return _exchange, _rebuild(_period, namespace, jit)
     lookup = dict(vars(map_lookup))
-    for name in ("locate", "trilinear", "cell_capacity", "efficiency_at"):
-        f = getattr(map_lookup, name)
-        lookup[name] = jit(types.FunctionType(f.__code__, lookup, f.__name__, f.__defaults__))
+    for name in ("locate", "trilinear", "cell_range", "efficiency_at"):
+        lookup[name] = _rebuild(getattr(map_lookup, name), lookup, jit)
     namespace = dict(globals())
     namespace["_locate"] = lookup["locate"]
-    namespace["_cell_capacity"] = lookup["cell_capacity"]
+    namespace["_cell_range"] = lookup["cell_range"]
     namespace["_efficiency"] = lookup["efficiency_at"]
     for name in _KERNELS:
-        f = globals()[name]
-        namespace[name] = jit(types.FunctionType(f.__code__, namespace, f.__name__, f.__defaults__))
-    return namespace["_exchange"], namespace["_greedy_period"]
+        namespace[name] = _rebuild(globals()[name], namespace, jit)
+    namespace["_command"] = namespace[command]
+    namespace["_period"] = _rebuild(_period, namespace, jit)
+    return namespace["_exchange"], namespace["_period"]
 
 
 def chain_parameters(two_over_j, e_min, e_max, loss_coefficients, tfm, eta_fm, s_min, s_max, capacity, tables):
-    """The driveline parameters every step needs, as the tuple the kernels take.
+    """The driveline parameters every step needs, as the :data:`Chain` the kernels take.
 
     ``2/J`` [1/(kg m^2)], flywheel energy window [J], flywheel loss coefficients (5 floats,
     :meth:`~toroidal.driveline.flywheel.Flywheel.loss_coefficients`), final multiplier ratio
     and efficiency [-], variator ratio range [-], clutch torque capacity [N m], and the map
     tables of :meth:`~toroidal.variator.efficiency_map.EfficiencyMap.kernel_tables`
-    (ratio nodes, inverse step, log torque and log speed nodes, forward / reverse
-    efficiency, forward / reverse capacity).
+    (ratio nodes, inverse step, torque and log speed nodes, forward / reverse efficiency,
+    forward / reverse trusted torque ranges).
     """
-    nodes, inv_step, log_t, log_w, fwd, rev, cap_fwd, cap_rev = tables
-    return (float(two_over_j), float(e_min), float(e_max), tuple(float(c) for c in loss_coefficients),
-            float(tfm), float(eta_fm), float(s_min), float(s_max), float(capacity),
-            nodes, float(inv_step), log_t, log_w, fwd, rev, cap_fwd, cap_rev)
+    nodes, inv_step, torque_nodes, log_w, fwd, rev, range_fwd, range_rev = tables
+    return Chain(float(two_over_j), float(e_min), float(e_max), tuple(float(c) for c in loss_coefficients),
+                 float(tfm), float(eta_fm), float(s_min), float(s_max), float(capacity),
+                 nodes, float(inv_step), torque_nodes, log_w, fwd, rev, range_fwd, range_rev)
 
 
 def _identity(function):
@@ -257,12 +329,21 @@ def _identity(function):
 
 @functools.cache
 def get_kernels(backend: str):
-    """``(exchange, greedy_period)`` for a backend, ``"python"`` or ``"numba"``."""
+    """``(exchange, greedy_period)`` for a backend, ``"python"`` or ``"numba"``.
+
+    ``greedy_period(time_step, propshaft_speed, demand_torque, energy, chain, control, *outs)``
+    with ``control`` a :data:`GreedyControl`.
+    """
     if backend == "numba":
         import numba
 
         return _make(numba.njit(cache=True, nogil=True))
     return _make(_identity)
+
+
+@functools.cache
+def _strategy_loop():
+    return _make(_identity, "_strategy_command")[1]
 
 
 @functools.cache
@@ -284,32 +365,8 @@ def strategy_period(strategy, limits, time_step, propshaft_speed, demand_torque,
                     out_torque, out_ratio, out_mode, out_energy, out_efficiency):
     """One period under any :class:`~toroidal.kers.strategy.ControlStrategy` (pure Python).
 
-    Same physics and return value as the greedy kernel; the strategy is asked once per
-    moving, non-zero-demand step.
+    The same loop as the greedy kernel (:func:`_period`) with the strategy asked once per
+    moving, non-zero-demand step; returns :data:`PeriodTotals`.
     """
-    exchange = get_kernels("python")[0]
-    two_over_j = chain[0]
-    recovered = delivered = var_loss = fm_loss = slip = fw_loss = limited = 0.0
-    for k in range(len(time_step)):
-        out_energy[k] = energy
-        demand = demand_torque[k]
-        w2 = propshaft_speed[k]
-        if demand != 0.0 and w2 > 0.0:
-            command = strategy.command(demand, w2, math.sqrt(two_over_j * energy), limits)
-            torque_req, ratio_req = float(command[0]), float(command[1])
-        else:
-            torque_req, ratio_req = 0.0, math.nan
-        r = exchange(torque_req, ratio_req, demand, w2, time_step[k], energy, chain)
-        out_torque[k] = r[0]
-        out_ratio[k] = r[1]
-        out_mode[k] = r[2]
-        out_efficiency[k] = r[11]
-        energy = r[3]
-        recovered += r[4]
-        delivered += r[5]
-        var_loss += r[6]
-        fm_loss += r[7]
-        slip += r[8]
-        fw_loss += r[9]
-        limited += r[10]
-    return energy, recovered, delivered, var_loss, fm_loss, slip, fw_loss, limited
+    return _strategy_loop()(time_step, propshaft_speed, demand_torque, energy, chain, (strategy, limits),
+                            out_torque, out_ratio, out_mode, out_energy, out_efficiency)

@@ -41,7 +41,7 @@ import numpy as np
 from toroidal.cache import cached_arrays, fingerprint
 from toroidal.errors import InputError
 from toroidal.variator.components import Variator
-from toroidal.variator.map_lookup import cell_capacity, efficiency_at, locate
+from toroidal.variator.map_lookup import cell_range, efficiency_at, locate
 from toroidal.variator.performance import ModelOptions, solve_operating_point
 
 __all__ = [
@@ -94,6 +94,10 @@ def _axis(name, values, *, positive=True) -> np.ndarray:
     if arr.size > 1 and np.any(np.diff(arr) <= 0):
         raise InputError(name, values, "strictly increasing values")
     return arr
+
+
+def _flat_ranges(low, high) -> np.ndarray:
+    return np.ascontiguousarray(np.stack([low, high], axis=-1).ravel(), dtype=np.float64)
 
 
 def _corners(a: np.ndarray) -> list[np.ndarray]:
@@ -217,24 +221,31 @@ class EfficiencyMap:
         ``cell_error``, ``cell_trusted``."""
         return getattr(self, f"{name}_{'reverse' if reverse else 'forward'}")
 
-    def trusted_capacity(self, reverse: bool = False) -> np.ndarray:
-        """Torque capacity of each (ratio cell, speed cell), shape (n_s - 1, max(n_w - 1, 1)). [N m]
+    def trusted_range(self, reverse: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """``(low, high)``: the trusted torque range of each (ratio cell, speed cell). [N m]
 
-        The upper torque node of the last cell of the run of trusted torque cells from the
-        first; the first torque node if no cell is trusted but the first nodes are valid; 0 if
-        not; ``inf`` for a single curve (torque-independent) on valid nodes. The KERS lookup
-        limits the torque to it (:func:`toroidal.variator.map_lookup.cell_capacity`).
+        Arrays of shape (n_s - 1, max(n_w - 1, 1)): the run of trusted torque cells that starts
+        at the lowest trusted one, from its lower to its upper node; ``(0, 0)`` where no cell
+        is trusted; ``(0, inf)`` for a single curve (torque-independent) on valid nodes. The
+        KERS limits the torque to ``high`` and refuses a torque below ``low``
+        (:func:`toroidal.variator.map_lookup.cell_range`); below the first torque node no
+        torque is trusted (the lookup would extrapolate).
         """
         n_s, n_t, n_w = self.shape
         n_wc = n_w - 1 if n_w > 1 else 1
-        valid = self.get("valid", reverse)
-        first = _cells_of(valid[:, :1, :])[: n_s - 1, 0, :n_wc]  # the four corners at the first torque node
-        if n_t == 1 and not np.isfinite(self.input_torque[0]):
-            return np.where(first, math.inf, 0.0)
-        trusted = self.get("cell_trusted", reverse)[: n_s - 1, : max(n_t - 1, 1), :n_wc]
-        count = np.cumprod(trusted, axis=1).sum(axis=1) if n_t > 1 else np.zeros((n_s - 1, n_wc), int)
-        return np.where(count > 0, self.input_torque[np.minimum(count, n_t - 1)],
-                        np.where(first, self.input_torque[0], 0.0))
+        if n_t == 1:
+            valid = self.get("valid", reverse)
+            first = _cells_of(valid)[: n_s - 1, 0, :n_wc]
+            high = math.inf if not np.isfinite(self.input_torque[0]) else float(self.input_torque[0])
+            return np.zeros(first.shape), np.where(first, high, 0.0)
+        trusted = self.get("cell_trusted", reverse)[: n_s - 1, : n_t - 1, :n_wc]
+        any_trusted = trusted.any(axis=1)
+        start = np.argmax(trusted, axis=1)  # the lowest trusted cell
+        after = np.arange(n_t - 1)[None, :, None] >= start[:, None, :]
+        count = np.cumprod(trusted | ~after, axis=1).sum(axis=1) - start  # the run's length
+        low = np.where(any_trusted, self.input_torque[start], 0.0)
+        high = np.where(any_trusted, self.input_torque[np.minimum(start + count, n_t - 1)], 0.0)
+        return low, high
 
     def capacity(self, reverse: bool = False) -> np.ndarray:
         """Torque capacity at each (ratio, speed) node, shape (n_s, n_w). [N m]
@@ -252,12 +263,13 @@ class EfficiencyMap:
     def kernel_tables(self):
         """The flat tables of the compiled lookup (see :mod:`toroidal.variator.map_lookup`).
 
-        Returns ``(ratio, inv_step, torque, log_speed, fwd, rev, cap_fwd, cap_rev)``. With
+        Returns ``(ratio, inv_step, torque, log_speed, fwd, rev, range_fwd, range_rev)``. With
         a torque axis ``fwd``/``rev`` hold the loss torque :math:`(1-\\nu)T` [N m], interpolated
         and turned back into :math:`\\nu = 1 - L/T` by the lookup (smoother in the torque than
         :math:`\\nu`, which falls as :math:`1/T` where a preload dominates); with one torque node
         they hold :math:`\\nu`. Invalid nodes hold 0 loss (never read: the capacity keeps
-        lookups on trusted cells). ``cap_fwd``/``cap_rev`` are :meth:`trusted_capacity`.
+        lookups on trusted cells). ``range_fwd``/``range_rev`` are :meth:`trusted_range`, flat,
+        ``(low, high)`` per cell.
         """
         steps = np.diff(self.ratio)
         inv = float(1.0 / steps[0]) if np.allclose(steps, steps[0], rtol=1e-9, atol=0.0) else 0.0
@@ -274,8 +286,7 @@ class EfficiencyMap:
         return (np.ascontiguousarray(self.ratio, dtype=np.float64), inv,
                 np.ascontiguousarray(self.input_torque, dtype=np.float64),
                 np.ascontiguousarray(lw), flat(self.efficiency_forward), flat(self.efficiency_reverse),
-                np.ascontiguousarray(self.trusted_capacity(False).ravel(), dtype=np.float64),
-                np.ascontiguousarray(self.trusted_capacity(True).ravel(), dtype=np.float64))
+                _flat_ranges(*self.trusted_range(False)), _flat_ranges(*self.trusted_range(True)))
 
     @cached_property
     def _tables(self):
@@ -305,15 +316,19 @@ class EfficiencyMap:
         return out
 
     def cell_capacity(self, ratio, input_speed, *, reverse: bool = False) -> np.ndarray:
-        """Capacity of the cell holding (ratio, speed): below it the lookup is on trusted cells. [N m]"""
-        cap = self._tables[7 if reverse else 6]
+        """Top of the trusted torque range of the cell holding (ratio, speed). [N m]"""
+        return self.cell_range(ratio, input_speed, reverse=reverse)[1]
+
+    def cell_range(self, ratio, input_speed, *, reverse: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """``(low, high)`` trusted torque range of the cell holding (ratio, speed) (the stepper's). [N m]"""
+        ranges = self._tables[7 if reverse else 6]
         n_w = self.shape[2]
         r, w = np.broadcast_arrays(np.asarray(ratio, float), np.asarray(input_speed, float))
-        out = np.empty(r.shape)
+        low, high = np.empty(r.shape), np.empty(r.shape)
         for idx in np.ndindex(r.shape):
             i, _, k, _ = self._cell(r[idx], w[idx])
-            out[idx] = cell_capacity(cap, n_w, i, k)
-        return out
+            low[idx], high[idx] = cell_range(ranges, n_w, i, k)
+        return low, high
 
     # ------------------------------------------------------------------ conversions
     def arrays(self) -> dict[str, np.ndarray]:

@@ -6,9 +6,9 @@ nodes are uniform, ``inv_step > 0``), the torque axis linearly in the torque (th
 holds the loss torque, exact where the loss is affine in the torque), the speed axis linearly
 in the logarithm of the speed (the callers pass ``log`` nodes and ``log`` arguments).
 Arguments outside an axis are clamped to its end nodes. An axis of one node is constant (the
-article's single curve has one torque and one speed node). The capacity table holds one
-torque per (ratio cell, speed cell): below it every cell of the torque axis is trusted
-(:meth:`toroidal.variator.efficiency_map.EfficiencyMap.cell_capacity`). The functions are
+article's single curve has one torque and one speed node). The range table holds a torque
+range per (ratio cell, speed cell) in which every cell of the torque axis is trusted
+(:meth:`toroidal.variator.efficiency_map.EfficiencyMap.trusted_range`). The functions are
 written for :func:`numba.njit` and for CPython alike: no numpy calls, only indexing and
 arithmetic.
 """
@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["cell_capacity", "efficiency_at", "locate", "trilinear"]
+__all__ = ["cell_range", "efficiency_at", "locate", "trilinear"]
 
 
 def locate(x, nodes, inv_step):
@@ -77,13 +77,15 @@ def trilinear(table, n_t, n_w, i, a, j, b, k, c):
     return out0 + a * (out1 - out0)
 
 
-def cell_capacity(capacity, n_w, i, k):
-    """Torque capacity of the (ratio cell ``i``, speed cell ``k``): a flat ``(n_s - 1) * max(n_w - 1, 1)`` table.
+def cell_range(ranges, n_w, i, k):
+    """``(low, high)`` trusted torque range of (ratio cell ``i``, speed cell ``k``) [N m].
 
-    Below it the lookup reads only trusted cells (every corner valid, the a-posteriori check at
-    the cell centre passed).
+    ``ranges`` is flat, two values per cell of the ``(n_s - 1) x max(n_w - 1, 1)`` grid. Between
+    them the lookup reads only trusted cells (every corner valid, the a-posteriori check at the
+    cell centre passed).
     """
-    return capacity[i * (n_w - 1 if n_w > 1 else 1) + k]
+    q = 2 * (i * (n_w - 1 if n_w > 1 else 1) + k)
+    return ranges[q], ranges[q + 1]
 
 
 def efficiency_at(table, n_t, n_w, i, a, torque, torque_nodes, k, c):
@@ -96,6 +98,8 @@ def efficiency_at(table, n_t, n_w, i, a, torque, torque_nodes, k, c):
     :math:`\\nu = 1 - L/T`. With one torque node the table is :math:`\\nu`.
     """
     if n_t == 1:
+        if n_w == 1:  # the article's curve: linear in the ratio
+            return table[i] + a * (table[i + 1] - table[i])
         return trilinear(table, n_t, n_w, i, a, 0, 0.0, k, c)
     t = min(max(torque, torque_nodes[0]), torque_nodes[n_t - 1])
     j, b = locate(t, torque_nodes, 0.0)
