@@ -247,8 +247,8 @@ def dftv_map():
 
     rpm = 2.0 * math.pi / 60.0
     return compute_efficiency_map(get_variator("dftv"), ProportionalClamping(reference_ratio_nodes=7),
-                                  ratios=np.linspace(0.5, 2.0, 7), torques=np.geomspace(2.0, 600.0, 9),
-                                  speeds=np.geomspace(300.0, 6000.0, 3) * rpm)
+                                  ratios=np.linspace(0.5, 2.0, 16), torques=np.geomspace(2.0, 600.0, 12),
+                                  speeds=np.geomspace(300.0, 6000.0, 4) * rpm)
 
 
 def test_dp_on_a_map_with_flywheel_drag(dftv_map):

@@ -32,12 +32,17 @@ AUDIT_TOL = 1e-9  # rounding of ~5e3 steps of ~1e4 J is ~1e-13; the issue asks 1
 BACKENDS = ["python"] + (["numba"] if stepper.numba_available() else [])
 
 
+#: A coarse grid that spans the FTP-75 torques and speeds (its trusted region refuses ~4 % of the
+#: FTP-75 braking energy on the DFTV; the default grid's refuses 0.3 %: tests/variator/test_map_interpolation.py).
+SMALL_AXES = {"ratios": np.linspace(0.5, 2.0, 16), "torques": np.geomspace(2.0, 600.0, 12),
+              "speeds": np.geomspace(300.0, 6000.0, 4) * RPM}
+
+
 @pytest.fixture(scope="module")
 def small_map():
-    """DFTV, proportional law, a coarse grid that covers the FTP-75 torques and speeds."""
+    """DFTV, proportional law, on :data:`SMALL_AXES`."""
     law = ProportionalClamping(reference_ratio_nodes=7)
-    return compute_efficiency_map(get_variator("dftv"), law, ratios=np.linspace(0.5, 2.0, 7),
-                                  torques=np.geomspace(2.0, 600.0, 9), speeds=np.geomspace(300.0, 6000.0, 3) * RPM)
+    return compute_efficiency_map(get_variator("dftv"), law, **SMALL_AXES)
 
 
 @pytest.fixture(scope="module")
@@ -91,9 +96,10 @@ def _check_every_step_on_valid_points(result, emap, tfm):
     w_in = np.where(recover, wa, wb)
     for rev in (False, True):
         sel = recover != rev
-        cap = emap.cell_capacity(s[sel], w_in[sel], reverse=rev)
+        low, high = emap.cell_range(s[sel], w_in[sel], reverse=rev)
         # boost: the lookup torque comes from a fixed point with a slightly different nu (1e-6)
-        assert np.all(t_in[sel] <= cap * (1 + 1e-6)), "a step beyond the map's valid region"
+        assert np.all(t_in[sel] <= high * (1 + 1e-6)), "a step beyond the map's trusted region"
+        assert np.all(t_in[sel] >= low * (1 - 1e-6)), "a step below the map's trusted region"
         # the compiled lookup agrees with the Python twin at the recorded point; where the flywheel
         # fills within the step the torque comes from a fixed point (4 passes, each shrinking a first
         # mismatch of up to ~3e-2 by ~0.3): 1e-3 there
@@ -114,10 +120,15 @@ def test_no_step_runs_on_an_invalid_map_point_and_limited_energy_is_reported(tig
     assert result.audit.relative_error < AUDIT_TOL
 
 
-def test_a_roomy_map_limits_nothing(small_map):
+def test_every_step_of_a_coarse_map_is_trusted_and_the_refusals_are_booked(small_map):
+    """Every step inside the trusted ranges; refusals booked (the default grid refuses < 1 %:
+    tests/variator/test_map_interpolation.py::test_the_default_grid_covers_what_the_kers_uses_on_ftp75)."""
     result = simulate_kers(CITY_CAR, KersUnit(small_map), FTP75, final_multiplier_ratio=12.0)
     _check_every_step_on_valid_points(result, small_map, 12.0)
-    assert result.energies.capacity_limited == 0.0
+    e = result.energies
+    assert 0.0 < e.capacity_limited < 0.1 * e.braking_demand
+    assert e.friction_brakes + e.kers_recovered == pytest.approx(e.braking_demand, rel=1e-12)
+    assert result.audit.relative_error < AUDIT_TOL
 
 
 def test_clutch_capacity_limit_is_booked_exactly():
@@ -172,8 +183,7 @@ def test_run_kers_uses_the_setup_and_chain_reads_a_map_file(tmp_path, small_map)
     assert out.summary()["energies_j"]["flywheel_loss"] > 0
     law = ProportionalClamping(reference_ratio_nodes=7)
     path = tmp_path / "m.npz"
-    kw = {"ratios": small_map.ratio, "torques": small_map.input_torque, "speeds": small_map.input_speed}
-    first = variator_model("dftv", law, map_path=path, **kw)
+    first = variator_model("dftv", law, map_path=path, **SMALL_AXES)
     assert path.is_file() and first.key == small_map.key
     with pytest.raises(Exception, match="--map"):
         variator_model("dftv", None, map_path=path)

@@ -45,12 +45,13 @@ def _run_map(args) -> int:
         "ratios": ratios,
         "torques": torques,
         "speeds": None if speeds is None else np.asarray(speeds) * _RAD_S_PER_RPM,
+        "refine": args.refine,
     }
     try:
         result = em.compute_efficiency_map(variator, make_law(args.law), **axes)
     except InputError as exc:  # name the flag the user typed
         flags = {"ratios": "--ratios", "torques (N m)": "--torques-nm", "speeds (rad/s)": "--speeds-rpm",
-                 "geometric_ratio": "--ratios"}
+                 "geometric_ratio": "--ratios", "refine": "--refine"}
         if exc.field in flags:
             raise InputError(flags[exc.field], exc.value, exc.allowed) from None
         raise
@@ -62,16 +63,18 @@ def _run_map(args) -> int:
     n_s, n_t, n_w = result.shape
     print(f"Efficiency map of {result.variator!r}, {result.law} clamping law: {n_s} ratios x {n_t} torques x {n_w} speeds")
     print(f"  key {result.key[:16]}" + (f", written to {args.out}" if args.out else ""))
-    header = f"  {'direction':9s} {'valid':>7s} {'p-limited':>9s} {'eff min':>8s} {'eff max':>8s} {'capacity N m':>16s}"
+    header = (f"  {'direction':9s} {'valid':>7s} {'trusted':>7s} {'p-limited':>9s} {'eff min':>8s} {'eff max':>8s}"
+              f" {'trusted up to N m':>18s}")
     print(header)
     for reverse in (False, True):
         valid = result.get("valid", reverse)
         eff = result.get("efficiency", reverse)
-        cap = result.capacity(reverse)
+        cap = result.trusted_range(reverse)[1]
+        trusted = result.get("cell_trusted", reverse)[:-1, :-1, : max(n_w - 1, 1)]
         lo, hi = (float(np.nanmin(eff)), float(np.nanmax(eff))) if valid.any() else (math.nan, math.nan)
-        print(f"  {'reverse' if reverse else 'forward':9s} {100 * valid.mean():6.1f}% "
+        print(f"  {'reverse' if reverse else 'forward':9s} {100 * valid.mean():6.1f}% {100 * trusted.mean():6.1f}% "
               f"{100 * result.get('pressure_limited', reverse).mean():8.1f}% {lo:8.4f} {hi:8.4f} "
-              f"{cap.min():7.1f}-{cap.max():<7.1f}")
+              f"{cap.min():8.1f}-{cap.max():<8.1f}")
     return 0
 
 
@@ -93,6 +96,9 @@ def register(subparsers) -> None:
     p.add_argument("--ratios", default=None, help="comma-separated geometric ratios (default: 31 over the range)")
     p.add_argument("--torques-nm", default=None, help="comma-separated input torques [N m] (default: 24 from 2 to 600)")
     p.add_argument("--speeds-rpm", default=None, help="comma-separated input speeds [rpm] (default: 8 from 300 to 6000)")
+    p.add_argument("--refine", type=int, default=2, metavar="N",
+                   help="rounds of torque refinement where the cell check fails (default 2; 0 keeps the torque nodes "
+                        "as given); the JSON's input_torque_nm lists the nodes used")
     p.add_argument("--out", default=None, metavar="FILE", help="write the map to FILE.parquet or FILE.npz")
     p.add_argument("--json", action="store_true",
                    help="print one JSON object (axes; arrays nested [ratio][torque][speed], invalid points null)")
