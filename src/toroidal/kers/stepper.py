@@ -132,38 +132,32 @@ def _idle(energy, loss, limited):
     return Step(0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss, limited, math.nan)
 
 
-def _exchange(torque_req, ratio_req, demand, w2, dt, energy, chain):
-    """One step of physics for a requested torque and ratio: a :data:`Step`.
-
-    ``chain`` is the :data:`Chain` of :func:`chain_parameters`. The torque is limited to the
-    clutch capacity and to the top of the map's trusted range of the (ratio, speed) cell, and
-    refused (idle) below its bottom; what that refuses is booked as ``capacity_limited``. With
-    one torque node (the article's curve) the efficiency does not depend on the torque: no
-    fixed-point pass runs, and with one speed node no logarithm is taken.
-    """
-    loss = _flywheel_loss(energy, dt, chain.two_over_j, chain.loss_c)
-    n_t = len(chain.torque_nodes)
-    n_w = len(chain.log_w)
+def _step(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_max, loss_c, tfm, eta_fm,
+          s_min, s_max, capacity, nodes, inv_step, torque_nodes, log_w, fwd, rev, range_fwd, range_rev):
+    """:func:`_exchange` on the fields of the :data:`Chain` (the loop passes them unpacked:
+    taking arrays out of the structure at every step would count references to them)."""
+    loss = _flywheel_loss(energy, dt, two_over_j, loss_c)
+    n_t = len(torque_nodes)
+    n_w = len(log_w)
     passes = HEAD_PASSES if n_t > 1 else 0  # nu independent of the torque: no fixed point
     if not (w2 > 0.0 and torque_req != 0.0 and not math.isnan(ratio_req)):
         return _idle(energy, loss, 0.0)
-    wf = math.sqrt(chain.two_over_j * energy)
-    s = min(max(ratio_req, chain.s_min), chain.s_max)
-    wa = wf / (chain.tfm * s)
+    wf = math.sqrt(two_over_j * energy)
+    s = min(max(ratio_req, s_min), s_max)
+    wa = wf / (tfm * s)
     if abs(wa - w2) <= LOCK_RTOL * w2:
         wa = w2
-    i, a = _locate(s, chain.nodes, chain.inv_step)
-    eta_fm = chain.eta_fm
-    tn = chain.torque_nodes
+    i, a = _locate(s, nodes, inv_step)
+    tn = torque_nodes
     if torque_req < 0.0 and demand < 0.0 and wa <= w2:
-        table = chain.fwd
+        table = fwd
         asked = min(-torque_req, -demand)
-        k, c = _speed_cell(wa, chain.log_w)
-        low, high = _cell_range(chain.range_fwd, n_w, i, k)
-        allowed = min(chain.capacity, high)
+        k, c = _speed_cell(wa, log_w)
+        low, high = _cell_range(range_fwd, n_w, i, k)
+        allowed = min(capacity, high)
         tm = min(asked, allowed)
-        head = chain.e_max - energy + loss
-        if tm > 0.0 and head > ENERGY_RTOL * chain.e_max:
+        head = e_max - energy + loss
+        if tm > 0.0 and head > ENERGY_RTOL * e_max:
             nu = _efficiency(table, n_t, n_w, i, a, tm, tn, k, c)
             per_torque = wa * nu * eta_fm * dt
             if tm * per_torque > head:  # flywheel full: fixed point on the torque that fills it
@@ -181,20 +175,20 @@ def _exchange(torque_req, ratio_req, demand, w2, dt, energy, chain):
             e_f = e_b * eta_fm
             return Step(-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f,
                         e_prop - e_a, loss, limited, nu)
-        if tm < asked and head > ENERGY_RTOL * chain.e_max:
+        if tm < asked and head > ENERGY_RTOL * e_max:
             return _idle(energy, loss, (asked - tm) * w2 * dt)
     elif torque_req > 0.0 and demand > 0.0 and wa >= w2:
-        table = chain.rev
+        table = rev
         asked = min(torque_req, demand)
-        wb = wf / chain.tfm  # disc B, the power-input disc of the boost
-        k, c = _speed_cell(wb, chain.log_w)
-        low_b, cap_b = _cell_range(chain.range_rev, n_w, i, k)
-        allowed = chain.capacity
+        wb = wf / tfm  # disc B, the power-input disc of the boost
+        k, c = _speed_cell(wb, log_w)
+        low_b, cap_b = _cell_range(range_rev, n_w, i, k)
+        allowed = capacity
         if cap_b < math.inf:
             allowed = min(allowed, _efficiency(table, n_t, n_w, i, a, cap_b, tn, k, c) * cap_b * wb / wa)
         tm = min(asked, allowed)
-        avail = energy - loss - chain.e_min
-        if tm > 0.0 and avail > ENERGY_RTOL * chain.e_max:
+        avail = energy - loss - e_min
+        if tm > 0.0 and avail > ENERGY_RTOL * e_max:
             nu = _efficiency(table, n_t, n_w, i, a, tm * wa / wb, tn, k, c)
             for _ in range(passes - 1):  # T_B = T w_A / (nu w_B)
                 nu = _efficiency(table, n_t, n_w, i, a, min(tm * wa / (wb * nu), cap_b), tn, k, c)
@@ -214,23 +208,38 @@ def _exchange(torque_req, ratio_req, demand, w2, dt, energy, chain):
             e_f = e_b / eta_fm
             return Step(tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b,
                         e_a - e_prop, loss, limited, nu)
-        if tm < asked and avail > ENERGY_RTOL * chain.e_max:
+        if tm < asked and avail > ENERGY_RTOL * e_max:
             return _idle(energy, loss, (asked - tm) * w2 * dt)
     return _idle(energy, loss, 0.0)
 
 
-def _greedy_command(control, demand, w2, wf, chain):
+def _exchange(torque_req, ratio_req, demand, w2, dt, energy, chain):
+    """One step of physics for a requested torque and ratio: a :data:`Step`.
+
+    ``chain`` is the :data:`Chain` of :func:`chain_parameters`. The torque is limited to the
+    clutch capacity and to the top of the map's trusted range of the (ratio, speed) cell, and
+    refused (idle) below its bottom; what that refuses is booked as ``capacity_limited``. With
+    one torque node (the article's curve) the efficiency does not depend on the torque: no
+    fixed-point pass runs, and with one speed node no logarithm is taken.
+    """
+    return _step(torque_req, ratio_req, demand, w2, dt, energy, chain.two_over_j, chain.e_min, chain.e_max,
+                 chain.loss_c, chain.tfm, chain.eta_fm, chain.s_min, chain.s_max, chain.capacity, chain.nodes,
+                 chain.inv_step, chain.torque_nodes, chain.log_w, chain.fwd, chain.rev, chain.range_fwd,
+                 chain.range_rev)
+
+
+def _greedy_command(control, demand, w2, wf, tfm, s_min, s_max):
     """:class:`~toroidal.kers.strategy.GreedyChargeSustaining` as a kernel: (torque, ratio) asked."""
-    required = wf / (chain.tfm * w2)
+    required = wf / (tfm * w2)
     if demand < 0.0:
-        if wf < control.w_max and required <= chain.s_max:
-            return demand * control.recovery_fraction, max(required, chain.s_min)
-    elif wf > control.w_min and required >= chain.s_min:
-        return demand * control.boost_fraction, min(required, chain.s_max)
+        if wf < control.w_max and required <= s_max:
+            return demand * control.recovery_fraction, max(required, s_min)
+    elif wf > control.w_min and required >= s_min:
+        return demand * control.boost_fraction, min(required, s_max)
     return 0.0, math.nan
 
 
-def _strategy_command(control, demand, w2, wf, chain):
+def _strategy_command(control, demand, w2, wf, tfm, s_min, s_max):
     """Any :class:`~toroidal.kers.strategy.ControlStrategy`: ``control`` is (strategy, StepLimits)."""
     command = control[0].command(demand, w2, wf, control[1])
     return float(command[0]), float(command[1])
@@ -246,10 +255,13 @@ def _period(
 ):
     """One period of steps; fills the ``out_*`` sequences; returns :data:`PeriodTotals`.
 
-    The controller is ``_command(control, demand, w2, wf, chain)``, asked at every moving,
+    The controller is ``_command(control, demand, w2, wf, tfm, s_min, s_max)``, asked at every moving,
     non-zero-demand step: the greedy kernel (compiled or not) or any strategy object (Python).
     """
     recovered = delivered = var_loss = fm_loss = slip = fw_loss = limited = 0.0
+    # the fields read once: a per-step use of ``chain`` itself would count references to its arrays
+    (two_over_j, e_min, e_max, loss_c, tfm, eta_fm, s_min, s_max, capacity,
+     nodes, inv_step, torque_nodes, log_w, fwd, rev, range_fwd, range_rev) = chain
     for k in range(len(time_step)):
         out_energy[k] = energy
         demand = demand_torque[k]
@@ -257,8 +269,18 @@ def _period(
         torque_req = 0.0
         ratio_req = math.nan
         if demand != 0.0 and w2 > 0.0:
-            torque_req, ratio_req = _command(control, demand, w2, math.sqrt(chain.two_over_j * energy), chain)
-        r = _exchange(torque_req, ratio_req, demand, w2, time_step[k], energy, chain)
+            torque_req, ratio_req = _command(control, demand, w2, math.sqrt(two_over_j * energy), tfm, s_min, s_max)
+        if torque_req == 0.0:  # idle: only the spin-down loss (what _exchange would book)
+            loss = _flywheel_loss(energy, time_step[k], two_over_j, loss_c)
+            energy -= loss
+            fw_loss += loss
+            out_torque[k] = 0.0
+            out_ratio[k] = math.nan
+            out_mode[k] = IDLE
+            out_efficiency[k] = math.nan
+            continue
+        r = _step(torque_req, ratio_req, demand, w2, time_step[k], energy, two_over_j, e_min, e_max, loss_c, tfm,
+                  eta_fm, s_min, s_max, capacity, nodes, inv_step, torque_nodes, log_w, fwd, rev, range_fwd, range_rev)
         out_torque[k] = r.torque
         out_ratio[k] = r.ratio
         out_mode[k] = r.mode
@@ -275,33 +297,37 @@ def _period(
 
 
 #: The step kernels, in dependency order (each calls only those before it).
-_KERNELS = ("_flywheel_loss", "_speed_cell", "_idle", "_exchange", "_greedy_command", "_strategy_command")
+_KERNELS = ("_flywheel_loss", "_speed_cell", "_idle", "_step", "_exchange", "_greedy_command", "_strategy_command")
 
 
 def _rebuild(f, namespace, jit):
     return jit(types.FunctionType(f.__code__, namespace, f.__name__, f.__defaults__))
 
 
-def _make(jit, command="_greedy_command"):
+def _make(jit, command="_greedy_command", leaf=None):
     """``(exchange, period)`` built with ``jit`` (identity for the Python reference).
 
     ``period`` is :func:`_period` with ``_command`` bound to ``command``. For a compiler,
     every kernel is re-created with a namespace in which the names it calls are the compiled
-    kernels (no closures: numba's on-disk cache then holds across processes).
+    kernels (no closures: numba's on-disk cache then holds across processes). ``leaf`` (default
+    ``jit``) compiles the callees: numba inlines them into the loop (``inline="always"``), so a
+    step passes no structure of arrays across a call (each such call would count references
+    to every array of the :data:`Chain`).
     """
+    leaf = jit if leaf is None else leaf
     if jit is _identity:
         namespace = dict(globals())
         namespace["_command"] = globals()[command]
         return _exchange, _rebuild(_period, namespace, jit)
     lookup = dict(vars(map_lookup))
     for name in ("locate", "trilinear", "cell_range", "efficiency_at"):
-        lookup[name] = _rebuild(getattr(map_lookup, name), lookup, jit)
+        lookup[name] = _rebuild(getattr(map_lookup, name), lookup, leaf)
     namespace = dict(globals())
     namespace["_locate"] = lookup["locate"]
     namespace["_cell_range"] = lookup["cell_range"]
     namespace["_efficiency"] = lookup["efficiency_at"]
     for name in _KERNELS:
-        namespace[name] = _rebuild(globals()[name], namespace, jit)
+        namespace[name] = _rebuild(globals()[name], namespace, leaf)
     namespace["_command"] = namespace[command]
     namespace["_period"] = _rebuild(_period, namespace, jit)
     return namespace["_exchange"], namespace["_period"]
@@ -337,7 +363,7 @@ def get_kernels(backend: str):
     if backend == "numba":
         import numba
 
-        return _make(numba.njit(cache=True, nogil=True))
+        return _make(numba.njit(cache=True, nogil=True), leaf=numba.njit(cache=True, nogil=True, inline="always"))
     return _make(_identity)
 
 
