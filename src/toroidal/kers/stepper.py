@@ -132,6 +132,63 @@ def _idle(energy, loss, limited):
     return Step(0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss, limited, math.nan)
 
 
+def _step_curve(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_max, loss_c, tfm, eta_fm,
+                s_min, s_max, capacity, nodes, inv_step, fwd, rev):
+    """The exchange on a map of one torque and one speed node (the article's curve): the fast path.
+
+    The efficiency depends on the ratio only (linear between the nodes), so the torque that
+    fills or empties the flywheel is exact without a fixed point, and no cell range applies
+    (the curve is valid at every ratio node). The same bookkeeping as :func:`_step`.
+    """
+    loss = _flywheel_loss(energy, dt, two_over_j, loss_c)
+    if not (w2 > 0.0 and torque_req != 0.0 and not math.isnan(ratio_req)):
+        return _idle(energy, loss, 0.0)
+    wf = math.sqrt(two_over_j * energy)
+    s = min(max(ratio_req, s_min), s_max)
+    wa = wf / (tfm * s)
+    if abs(wa - w2) <= LOCK_RTOL * w2:
+        wa = w2
+    if torque_req < 0.0 and demand < 0.0 and wa <= w2:
+        asked = min(-torque_req, -demand)
+        tm = min(asked, capacity)
+        head = e_max - energy + loss
+        if tm > 0.0 and head > ENERGY_RTOL * e_max:
+            i, a = _locate(s, nodes, inv_step)
+            nu = fwd[i] + a * (fwd[i + 1] - fwd[i])
+            per_torque = wa * nu * eta_fm * dt
+            if tm * per_torque > head:
+                tm = min(head / per_torque, capacity)
+            limited = (asked - tm) * w2 * dt if tm >= capacity else 0.0
+            e_prop = tm * w2 * dt
+            e_a = tm * wa * dt
+            e_b = e_a * nu
+            e_f = e_b * eta_fm
+            return Step(-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f,
+                        e_prop - e_a, loss, limited, nu)
+        if tm < asked and head > ENERGY_RTOL * e_max:
+            return _idle(energy, loss, (asked - tm) * w2 * dt)
+    elif torque_req > 0.0 and demand > 0.0 and wa >= w2:
+        asked = min(torque_req, demand)
+        tm = min(asked, capacity)
+        avail = energy - loss - e_min
+        if tm > 0.0 and avail > ENERGY_RTOL * e_max:
+            i, a = _locate(s, nodes, inv_step)
+            nu = rev[i] + a * (rev[i + 1] - rev[i])
+            per_torque = wa * dt / (nu * eta_fm)
+            if tm * per_torque > avail:
+                tm = min(avail / per_torque, capacity)
+            limited = (asked - tm) * w2 * dt if tm >= capacity else 0.0
+            e_prop = tm * w2 * dt
+            e_a = tm * wa * dt
+            e_b = e_a / nu
+            e_f = e_b / eta_fm
+            return Step(tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b,
+                        e_a - e_prop, loss, limited, nu)
+        if tm < asked and avail > ENERGY_RTOL * e_max:
+            return _idle(energy, loss, (asked - tm) * w2 * dt)
+    return _idle(energy, loss, 0.0)
+
+
 def _step(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_max, loss_c, tfm, eta_fm,
           s_min, s_max, capacity, nodes, inv_step, torque_nodes, log_w, fwd, rev, range_fwd, range_rev):
     """:func:`_exchange` on the fields of the :data:`Chain` (the loop passes them unpacked:
@@ -222,6 +279,10 @@ def _exchange(torque_req, ratio_req, demand, w2, dt, energy, chain):
     one torque node (the article's curve) the efficiency does not depend on the torque: no
     fixed-point pass runs, and with one speed node no logarithm is taken.
     """
+    if len(chain.torque_nodes) == 1 and len(chain.log_w) == 1:
+        return _step_curve(torque_req, ratio_req, demand, w2, dt, energy, chain.two_over_j, chain.e_min,
+                           chain.e_max, chain.loss_c, chain.tfm, chain.eta_fm, chain.s_min, chain.s_max,
+                           chain.capacity, chain.nodes, chain.inv_step, chain.fwd, chain.rev)
     return _step(torque_req, ratio_req, demand, w2, dt, energy, chain.two_over_j, chain.e_min, chain.e_max,
                  chain.loss_c, chain.tfm, chain.eta_fm, chain.s_min, chain.s_max, chain.capacity, chain.nodes,
                  chain.inv_step, chain.torque_nodes, chain.log_w, chain.fwd, chain.rev, chain.range_fwd,
@@ -262,6 +323,7 @@ def _period(
     # the fields read once: a per-step use of ``chain`` itself would count references to its arrays
     (two_over_j, e_min, e_max, loss_c, tfm, eta_fm, s_min, s_max, capacity,
      nodes, inv_step, torque_nodes, log_w, fwd, rev, range_fwd, range_rev) = chain
+    curve = len(torque_nodes) == 1 and len(log_w) == 1  # the article's curve: the fast exchange
     for k in range(len(time_step)):
         out_energy[k] = energy
         demand = demand_torque[k]
@@ -279,8 +341,13 @@ def _period(
             out_mode[k] = IDLE
             out_efficiency[k] = math.nan
             continue
-        r = _step(torque_req, ratio_req, demand, w2, time_step[k], energy, two_over_j, e_min, e_max, loss_c, tfm,
-                  eta_fm, s_min, s_max, capacity, nodes, inv_step, torque_nodes, log_w, fwd, rev, range_fwd, range_rev)
+        if curve:
+            r = _step_curve(torque_req, ratio_req, demand, w2, time_step[k], energy, two_over_j, e_min, e_max,
+                            loss_c, tfm, eta_fm, s_min, s_max, capacity, nodes, inv_step, fwd, rev)
+        else:
+            r = _step(torque_req, ratio_req, demand, w2, time_step[k], energy, two_over_j, e_min, e_max, loss_c,
+                      tfm, eta_fm, s_min, s_max, capacity, nodes, inv_step, torque_nodes, log_w, fwd, rev,
+                      range_fwd, range_rev)
         out_torque[k] = r.torque
         out_ratio[k] = r.ratio
         out_mode[k] = r.mode
@@ -297,7 +364,7 @@ def _period(
 
 
 #: The step kernels, in dependency order (each calls only those before it).
-_KERNELS = ("_flywheel_loss", "_speed_cell", "_idle", "_step", "_exchange", "_greedy_command", "_strategy_command")
+_KERNELS = ("_flywheel_loss", "_speed_cell", "_idle", "_step_curve", "_step", "_exchange", "_greedy_command", "_strategy_command")
 
 
 def _rebuild(f, namespace, jit):
