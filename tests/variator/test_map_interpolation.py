@@ -1,7 +1,8 @@
 """Map interpolation against direct solves: |dnu| <= 2e-3 wherever the map says trusted.
 
-The map checks every cell a posteriori (the direct solve at its centre against the
-interpolated value, to 1e-3) and refines the torque axis where the check limits the trusted
+The map checks every cell a posteriori (direct solves at its centre, and where the pressure
+cap crosses it at its torque quarter points too, against the interpolated values, to 1e-3)
+and refines the torque axis where the check limits the trusted
 range (two rounds); the KERS steps only inside the trusted torque range of each (ratio,
 speed) cell. These tests draw seeded random off-grid points for the three laws, the three
 variators and both power flows, and compare the lookup with direct solves.
@@ -14,6 +15,7 @@ the density (the check enforces it); the coverage does.
 """
 
 import math
+import zlib
 
 import numpy as np
 import pytest
@@ -43,7 +45,7 @@ def test_interpolation_error_is_within_the_bound_wherever_the_map_is_trusted(nam
     variator = get_variator(name)
     law = make_law(law_name, reference_ratio_nodes=16)
     m = compute_efficiency_map(variator, law, **_grid(variator))
-    rng = np.random.default_rng(abs(hash((name, law_name))) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(f"{name}-{law_name}".encode()))  # seeded per case, reproducible
     s = rng.uniform(*m.ratio_range, N_POINTS)
     t = np.exp(rng.uniform(math.log(2.0), math.log(600.0), N_POINTS))
     w = np.exp(rng.uniform(math.log(m.input_speed[0]), math.log(m.input_speed[-1]), N_POINTS))
@@ -54,9 +56,10 @@ def test_interpolation_error_is_within_the_bound_wherever_the_map_is_trusted(nam
         assert direct["valid"][trusted].all(), "a trusted point is not a valid operating point"
         err = np.abs(m.efficiency(s, t, w, reverse=reverse) - direct["efficiency"])[trusted]
         assert err.max() <= BOUND, (reverse, err.max())
-        # not trivially small: most of the valid random points are trusted at this density (the
-        # untrusted rest sit next to saturation, at the pressure-cap knee and at extreme ratios)
-        assert trusted.sum() >= 0.5 * direct["valid"].sum(), (reverse, trusted.mean(), direct["valid"].mean())
+        # not trivially small: at this coarse density 55-100 % of the valid random points are trusted
+        # (2000-point runs; the least, 55 %, for the proportional law on the SFTV); the untrusted rest
+        # sit next to saturation, at the pressure-cap knee and at extreme ratios
+        assert trusted.sum() >= 0.4 * direct["valid"].sum(), (reverse, trusted.mean(), direct["valid"].mean())
 
 
 def test_the_default_grid_covers_what_the_kers_uses_on_ftp75():

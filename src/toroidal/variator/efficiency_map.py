@@ -531,59 +531,85 @@ def map_points(variator: Variator, law, ratio, input_torque, input_speed, *, rev
             "valid": valid, "pressure_limited": load.pressure_limited, "converged": converged, "gross_slip": gross}
 
 
-def _solve_columns(variator, law, ratios, torques, cells, speeds, reverse, options):
-    """Direct solves of whole torque columns: the nodes at ``torques`` and the centres of ``cells``.
+#: Where a cell is checked along its torque edge (weight of the upper node): the centre, and
+#: for a cell the law's pressure cap crosses also the quarter points: the cap is a kink of the
+#: efficiency in the torque, whose interpolation error peaks at the kink and can vanish at the
+#: centre by cancellation with the curvature on its far side; of three points one is within an
+#: eighth of the cell of any kink, where the error is at least 3/4 of its peak.
+_CENTRE = (0.5,)
+_KINK = (0.25, 0.5, 0.75)
 
-    Returns ``(nodes, centres)``: ``{torque: {array: (n_s, n_w)}}`` and
-    ``{(t_lo, t_hi): (efficiency, valid)}`` with arrays of shape (n_s - 1, n_wc); one batch.
+
+def _solve_columns(variator, law, ratios, torques, checks, speeds, reverse, options):
+    """Direct solves of whole torque columns: the nodes at ``torques`` and the check points ``checks``.
+
+    ``checks`` holds ``(t_lo, t_hi, b)``: the point at torque weight ``b`` of that torque cell,
+    at the centres of the ratio and speed cells. Returns ``(nodes, points)``:
+    ``{torque: {array: (n_s, n_w)}}`` and ``{(t_lo, t_hi, b): (efficiency, valid)}`` with arrays
+    of shape (n_s - 1, n_wc); one batch.
     """
     parts = []
     if len(torques):
         parts.append(np.meshgrid(ratios, np.asarray(torques, float), speeds, indexing="ij"))
-    if len(cells):
-        lo = np.array([c[0] for c in cells])
-        hi = np.array([c[1] for c in cells])
+    if len(checks):
+        tq = np.array([lo + b * (hi - lo) for lo, hi, b in checks])
         rc, _, wc = _centres(ratios, np.array([1.0, 2.0]), speeds)
         rc, wc = rc[:, 0, :], wc[:, 0, :]
-        tc = 0.5 * (lo + hi)
-        parts.append(np.broadcast_arrays(rc[:, None, :], tc[None, :, None], wc[:, None, :]))
+        parts.append(np.broadcast_arrays(rc[:, None, :], tq[None, :, None], wc[:, None, :]))
     flat = [np.concatenate([p[q].ravel() for p in parts]) for q in range(3)]
     points = map_points(variator, law, *flat, reverse=reverse, options=options)
-    nodes, centres, start = {}, {}, 0
+    nodes, checked, start = {}, {}, 0
     if len(torques):
         shape = parts[0][0].shape
         size = math.prod(shape)
         block = {a: points[a][:size].reshape(shape) for a in _ARRAYS}
         nodes = {float(t): {a: block[a][:, j, :] for a in _ARRAYS} for j, t in enumerate(torques)}
         start = size
-    if len(cells):
+    if len(checks):
         shape = parts[-1][0].shape
         eff = points["efficiency"][start:].reshape(shape)
         valid = points["valid"][start:].reshape(shape)
-        centres = {c: (eff[:, q, :], valid[:, q, :]) for q, c in enumerate(cells)}
-    return nodes, centres
+        checked = {c: (eff[:, q, :], valid[:, q, :]) for q, c in enumerate(checks)}
+    return nodes, checked
 
 
-def _assemble(torques, nodes, centres, cell_tolerance):
-    """The arrays of one direction on the torque axis ``torques`` from solved columns, with the cell check."""
+def _kink_cells(variator, law, ratios, torques, reverse, options) -> set:
+    """Torque cells that the law's pressure cap crosses at some ratio node (from the law alone)."""
+    R, T = np.meshgrid(ratios, torques, indexing="ij")
+    limited = law.normal_load(variator, R, T, reverse=reverse, options=options).pressure_limited
+    return set(np.flatnonzero((limited[:, :-1] != limited[:, 1:]).any(axis=0)).tolist())
+
+
+def _assemble(torques, nodes, checked, cell_tolerance):
+    """The arrays of one direction on the torque axis ``torques`` from solved columns, with the cell check.
+
+    ``checked`` maps each cell ``(t_lo, t_hi)`` to its check points ``{b: (efficiency, valid)}``;
+    the cell error is the largest over them (NaN if a point is not valid).
+    """
     out = {a: np.stack([nodes[t][a] for t in torques], axis=1) for a in _ARRAYS}
     shape = out["valid"].shape
     corners_valid = np.logical_and.reduce(_corners(out["valid"]))
-    if not centres:
+    if not checked:
         out["cell_error"] = np.full(shape, np.nan)
         out["cell_trusted"] = _pad(corners_valid, shape, False)
         return out
     cells = list(zip(torques[:-1], torques[1:], strict=True))
-    centre_eff = np.stack([centres[c][0] for c in cells], axis=1)
-    centre_valid = np.stack([centres[c][1] for c in cells], axis=1)
-    tc = 0.5 * (np.array(torques[:-1]) + np.array(torques[1:]))[None, :, None]
     T = np.asarray(torques)[None, :, None]
     with np.errstate(invalid="ignore"):
         loss = np.where(out["valid"], (1.0 - out["efficiency"]) * T, np.nan)  # what the lookup interpolates
-        interpolated = 1.0 - np.mean(_corners(loss), axis=0) / tc  # trilinear at weights 1/2: the corner mean
-        checked = corners_valid & centre_valid
-        error = np.where(checked, np.abs(interpolated - centre_eff), np.nan)
-        trusted = checked & (error <= cell_tolerance)
+        c = _corners(loss)  # order: ratio (lo, hi) x torque (lo, hi) x speed (lo, hi)
+        low = np.mean([c[0], c[1], c[4], c[5]], axis=0)  # ratio and speed at weights 1/2, lower torque
+        high = np.mean([c[2], c[3], c[6], c[7]], axis=0)
+        error = np.zeros(low.shape)
+        all_valid = corners_valid.copy()
+        for j, cell in enumerate(cells):
+            for b, (eff, valid) in checked[cell].items():
+                tq = cell[0] + b * (cell[1] - cell[0])
+                interpolated = 1.0 - (low[:, j, :] + b * (high[:, j, :] - low[:, j, :])) / tq
+                error[:, j, :] = np.maximum(error[:, j, :], np.abs(interpolated - eff))
+                all_valid[:, j, :] &= valid
+        error = np.where(all_valid, error, np.nan)
+        trusted = all_valid & (error <= cell_tolerance)
     out["cell_error"] = _pad(error, shape, np.nan)
     out["cell_trusted"] = _pad(trusted, shape, False)
     return out
@@ -609,16 +635,20 @@ def _solve_grid(variator, law, ratios, torques, speeds, options, cell_tolerance,
     torques = [float(t) for t in torques]
     check = math.isfinite(cell_tolerance) and len(torques) > 1
     nodes = {d: {} for d in _DIRECTIONS}
-    centres = {d: {} for d in _DIRECTIONS}
+    points = {d: {} for d in _DIRECTIONS}
     new_torques = list(torques)
     for round_ in range(refine + 1):
         cells = list(zip(torques[:-1], torques[1:], strict=True)) if check else []
+        plan = {}
         for d in _DIRECTIONS:
-            todo = [c for c in cells if c not in centres[d]]
+            kinks = _kink_cells(variator, law, ratios, torques, d == "reverse", options) if check else set()
+            plan[d] = {cell: (_KINK if j in kinks else _CENTRE) for j, cell in enumerate(cells)}
+            todo = [(lo, hi, b) for (lo, hi), bs in plan[d].items() for b in bs if (lo, hi, b) not in points[d]]
             n, c = _solve_columns(variator, law, ratios, new_torques, todo, speeds, d == "reverse", options)
             nodes[d].update(n)
-            centres[d].update(c)
-        parts = {d: _assemble(torques, nodes[d], {c: centres[d][c] for c in cells}, cell_tolerance)
+            points[d].update(c)
+        parts = {d: _assemble(torques, nodes[d], {cell: {b: points[d][(*cell, b)] for b in bs}
+                                                  for cell, bs in plan[d].items()}, cell_tolerance)
                  for d in _DIRECTIONS}
         if not check or round_ == refine:
             break
