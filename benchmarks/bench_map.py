@@ -3,18 +3,22 @@
     python benchmarks/bench_map.py
 
 1. one map of 31 ratios x 24 torques x 8 speeds, both flow directions (DFTV, proportional law),
-   computed (the law's reference curves already cached, as after any first use);
+   computed (the law's reference curves already cached, as after any first use): with the
+   a-posteriori cell check and its torque refinement (the default), and without either (the
+   bare grid, ``cell_tolerance=inf``);
 2. ``toroidal kers --law proportional`` with the map already on disk: wall time of the whole
    command (start-up included), next to ``python -c "import numpy"`` and the article's
    ``toroidal kers`` in the same environment;
 3. one FTP-75 KERS simulation (periodic steady state) on the map, next to the same on the
-   article's single curve (same process, same kernel).
+   article's single curve (same process, same kernel), and one bare period of each (the
+   per-period cost of the step loop; the single curve takes the fast exchange).
 
 Runs in a temporary cache folder (``TOROIDAL_CACHE_DIR``), so nothing of the user's is touched.
 """
 
 from __future__ import annotations
 
+import math
 import os
 import statistics
 import subprocess
@@ -61,14 +65,18 @@ def main() -> None:
     print(f"law reference curves (first use, then cached):   {time.perf_counter() - t0:8.2f} s")
 
     ratios, torques, speeds = em.default_axes(dftv)
-    t0 = time.perf_counter()
-    parts = [em._direction(dftv, law, ratios, torques, speeds, rev, None) for rev in (False, True)]
-    t_map = time.perf_counter() - t0
     n = 2 * ratios.size * torques.size * speeds.size
-    print(f"map 31 x 24 x 8, both directions ({n} points):  {t_map:8.2f} s  ({1e3 * t_map / n:.3f} ms/point)"
-          f"  valid {np.mean([p['valid'].mean() for p in parts]):.1%}")
-
+    t0 = time.perf_counter()
+    bare = em.compute_efficiency_map(dftv, law, cell_tolerance=math.inf, refine=0)
+    t_bare = time.perf_counter() - t0
+    print(f"map 31 x 24 x 8, both directions, bare ({n} points):        {t_bare:8.2f} s  ({1e3 * t_bare / n:.3f} ms/point)"
+          f"  valid {np.mean([bare.valid_forward.mean(), bare.valid_reverse.mean()]):.1%}")
+    t0 = time.perf_counter()
     emap = em.compute_efficiency_map(dftv, law)  # stored in the cache for the command below
+    t_map = time.perf_counter() - t0
+    trusted = np.mean([emap.get("cell_trusted", r)[:-1, :-1, :-1].mean() for r in (False, True)])
+    print(f"map 31 x 24 x 8, both directions, checked and refined:      {t_map:8.2f} s  "
+          f"(torque axis refined to {emap.shape[1]} nodes; {trusted:.1%} of the cells trusted)")
     path = os.path.join(os.environ["TOROIDAL_CACHE_DIR"], "dftv_proportional.parquet")
     emap.save(path)
 
@@ -86,8 +94,10 @@ def main() -> None:
         problem = KersProblem(CITY_CAR, KersUnit(model), ftp75)
         problem.kers_boost(12.0)  # compile / load the kernel
         t = _median(lambda p=problem: p.kers_boost(12.0), 30)
-        print(f"one FTP-75 simulation, {label:24s} {1e3 * t:8.3f} ms (periodic steady state, "
-              f"{1e6 * t / (len(problem.road_load.time_step) * 2):.3f} us/step at 2 periods)")
+        start = problem.kers.flywheel.min_energy
+        period = _median(lambda p=problem: p._period(start, 12.0, p._outputs()), 200)
+        print(f"one FTP-75 simulation, {label:24s} {1e3 * t:8.3f} ms (periodic steady state); "
+              f"one period of {len(problem.road_load.time_step)} steps {1e6 * period:7.1f} us")
 
 
 if __name__ == "__main__":

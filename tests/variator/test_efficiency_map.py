@@ -214,7 +214,7 @@ def test_a_changed_input_changes_the_key():
                                                   "ratios": SMALL["ratios"], "torques": SMALL["torques"],
                                                   "speeds": SMALL["speeds"], "options": compute_efficiency_map.__globals__["ModelOptions"](),
                                                   "cell_tolerance": DEFAULT_CELL_TOLERANCE, "refine": DEFAULT_REFINE_ROUNDS})
-    assert map_key(DFTV, PROP, **SMALL, cell_tolerance=2e-3) != base  # the check's tolerance
+    assert map_key(DFTV, PROP, **SMALL, cell_tolerance=1e-3) != base  # the check's tolerance
     assert map_key(DFTV, PROP, **SMALL, refine=0) != base  # the refinement
 
 

@@ -1,11 +1,15 @@
 """Map interpolation against direct solves: |dnu| <= 2e-3 wherever the map says trusted.
 
-The map checks every cell a posteriori (direct solves at its centre, and where the pressure
-cap crosses it at its torque quarter points too, against the interpolated values, to 1e-3)
-and refines the torque axis where the check limits the trusted
-range (two rounds); the KERS steps only inside the trusted torque range of each (ratio,
-speed) cell. These tests draw seeded random off-grid points for the three laws, the three
-variators and both power flows, and compare the lookup with direct solves.
+The map checks every cell a posteriori: direct solves at its centre (and, in a torque cell the
+law's pressure cap crosses, at its torque quarter points, at the ratio centre and on the ratio
+nodes) against the interpolated values give an estimated in-cell bound (2 x the centre error;
+4/3 x the largest quarter-point error, the peak of a kink's error being within 4/3 of its value
+at the nearest quarter point); a cell is trusted if its corners and check points are valid and
+that bound is within 2e-3. The torque axis is refined where a failed check limits the trusted
+range (two rounds), and the proportional law's preload knee is a node. The KERS steps only
+inside the trusted torque range of each (ratio, speed) cell. These tests draw seeded random
+off-grid points for the three laws, the three variators and both power flows, and compare the
+lookup with direct solves.
 
 Grid density of the tests: 16 uniform ratios over the range, 12 geometric torques from 2 to
 600 N m (x1.68 a step, refined to 15-24 nodes) and 4 geometric speeds from 300 to 6000 rpm

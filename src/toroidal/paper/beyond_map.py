@@ -187,7 +187,7 @@ def _intro(beyond: BeyondMap) -> str:
             "the clamping force assumed tuned to the best torque coefficient at any torque and speed, and no flywheel "
             "losses. Here the same car, cycles and strategy run on each variator's efficiency map (efficiency, normal "
             "load, peak pressure and validity over ratio x input torque x input speed, computed by the physics core) "
-            "under three clamping-load laws: `optimal` (the article's rule t_in = t_opt, from a 2 kN floor), "
+            "under three clamping-load laws: `optimal` (the article's rule t_in = t_opt, joined smoothly to a 2 kN floor), "
             "`proportional` (F_N = max(2 kN, T/(m n t_d r0)), t_d = 0.8 of the smallest saturation coefficient) and "
             "`cam` (F_N = 2 kN + k T); every law caps the peak Hertz pressure at 2.7 GPa. The final multiplier ratio is "
             + ("that of the article's model in each row (quick run: no search)." if beyond.quick else "optimised for each row.") + " No step runs in gross slip or on an invalid map point: the torque is limited to "

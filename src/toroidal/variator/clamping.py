@@ -288,6 +288,11 @@ class ProportionalClamping:
         return _design_coefficient(variator, self.saturation_fraction, self.reference_normal_load,
                                    self.reference_input_speed, options, self.reference_ratio_nodes)
 
+    def knee_torques(self, variator: Variator, options=None) -> tuple[float, ...]:
+        """Input torques where the load has a kink at every ratio: the preload knee
+        :math:`F_0\\,m n\\,t_d\\,r_0` (an efficiency map puts a torque node there). [N m]"""
+        return (self.preload * load_paths(variator) * self.design_coefficient(variator, options) * variator.cavity_radius,)
+
     def normal_load(self, variator, ratio, input_torque, *, reverse=False, options=None) -> ClampingLoad:
         torque = np.abs(np.asarray(input_torque, dtype=float))
         t_d = self.design_coefficient(variator, options)

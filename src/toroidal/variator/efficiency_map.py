@@ -15,11 +15,12 @@ torque :math:`(1-\\nu)T`) and linear in the logarithm of the speed
 (:mod:`toroidal.variator.map_lookup`), clamped at the ends.
 
 Every cell of the grid is checked a posteriori: the efficiency is solved directly at the cell
-centre (in the same batch as the nodes) and compared with the interpolated value. A cell is
-*trusted* if its eight corners are valid and the centre agrees to ``cell_tolerance`` (default
-:data:`DEFAULT_CELL_TOLERANCE`); the lookup's torque capacity of a (ratio, speed) cell ends
-at the first torque cell that is not trusted, so the KERS never steps on a cell whose
-interpolation is not known to hold (docs/kers-map.md).
+centre (and, in a cell the law's pressure cap crosses, at its torque quarter points too; in the
+same batch as the nodes) and compared with the interpolated value. A cell is *trusted* if its
+eight corners and its check points are valid and the in-cell bound estimated from them is
+within ``cell_tolerance`` (default :data:`DEFAULT_CELL_TOLERANCE`, 2e-3). Where a failed check ends the trusted run of a (ratio, speed)
+column, the torque cell is split and checked again (``refine`` rounds). The KERS steps only
+inside the trusted torque range of each (ratio, speed) cell (docs/kers-map.md).
 
 A computed map is stored in the disk cache (:func:`toroidal.cache.cached_arrays`) under a
 hash of the variator, the law, the grid and the model options (and the package code), and
@@ -64,11 +65,10 @@ DEFAULT_TORQUES_NM = tuple(float(x) for x in np.geomspace(2.0, 600.0, 24))
 DEFAULT_SPEEDS_RPM = tuple(float(x) for x in np.geomspace(300.0, 6000.0, 8))
 #: Default number of ratio nodes (those of the KERS efficiency curves).
 DEFAULT_RATIO_NODES = 31
-#: |dnu| allowed between the interpolated and the directly solved efficiency at a cell centre
-#: for the cell to be trusted: half the 2e-3 bound the map must meet anywhere in a trusted cell,
-#: a margin for off-centre points (the linear error is largest at the centre of a smooth cell,
-#: but curvatures of opposite sign along two axes can cancel there). [-]
-DEFAULT_CELL_TOLERANCE = 1e-3
+#: The bound on |dnu| (interpolated minus directly solved efficiency) anywhere in a trusted
+#: cell; a cell is trusted if its estimated bound (:data:`_CENTRE_FACTOR`, :data:`_KINK_FACTOR`
+#: times its largest check-point error) is within it. [-]
+DEFAULT_CELL_TOLERANCE = 2e-3
 #: Rounds of torque refinement where the cell check fails (each halves the torque step there;
 #: a kink's interpolation error halves with it). [-]
 DEFAULT_REFINE_ROUNDS = 2
@@ -156,9 +156,10 @@ class EfficiencyMap:
         Hash of the inputs (variator, law, grid, options, package code).
     source : str
     cell_error_forward, cell_error_reverse : ndarray, optional
-        :math:`|\\Delta\\nu|` at the centre of the cell whose lowest corner is the node
-        (interpolated minus directly solved); NaN where not checked (no such cell, a corner or
-        the centre invalid). Default: all NaN (not checked). [-]
+        Estimated bound of :math:`|\\Delta\\nu|` (interpolated minus directly solved) in the
+        cell whose lowest corner is the node, from its check points (2 x the centre error; 4/3
+        x the largest quarter-point error in a cell the pressure cap crosses); NaN where not
+        checked (no such cell, a corner or a check point invalid). Default: all NaN. [-]
     cell_trusted_forward, cell_trusted_reverse : ndarray of bool, optional
         The cell whose lowest corner is the node is trusted by the lookup: every corner valid
         and, when checked, the centre error within ``cell_tolerance``. Default: every corner
@@ -538,24 +539,34 @@ def map_points(variator: Variator, law, ratio, input_torque, input_speed, *, rev
 #: eighth of the cell of any kink, where the error is at least 3/4 of its peak.
 _CENTRE = (0.5,)
 _KINK = (0.25, 0.5, 0.75)
+#: In-cell bound over the centre error of a smooth cell: the linear error is largest at the
+#: centre, but curvatures of opposite sign along two axes can cancel there: a margin of 2.
+_CENTRE_FACTOR = 2.0
+#: In-cell bound over the largest quarter-point error of a cell with a kink: 4/3 (above).
+_KINK_FACTOR = 4.0 / 3.0
 
 
 def _solve_columns(variator, law, ratios, torques, checks, speeds, reverse, options):
     """Direct solves of whole torque columns: the nodes at ``torques`` and the check points ``checks``.
 
-    ``checks`` holds ``(t_lo, t_hi, b)``: the point at torque weight ``b`` of that torque cell,
-    at the centres of the ratio and speed cells. Returns ``(nodes, points)``:
-    ``{torque: {array: (n_s, n_w)}}`` and ``{(t_lo, t_hi, b): (efficiency, valid)}`` with arrays
-    of shape (n_s - 1, n_wc); one batch.
+    ``checks`` holds ``(t_lo, t_hi, b, where)``: the point at torque weight ``b`` of that torque
+    cell, at the centres of the speed cells and of the ratio cells (``where = "centre"``) or at
+    the ratio nodes (``"node"``). Returns ``(nodes, points)``: ``{torque: {array: (n_s, n_w)}}``
+    and ``{check: (efficiency, valid)}`` with arrays of shape (n_s - 1, n_wc) (centres) or
+    (n_s, n_wc) (nodes); one batch.
     """
     parts = []
     if len(torques):
         parts.append(np.meshgrid(ratios, np.asarray(torques, float), speeds, indexing="ij"))
-    if len(checks):
-        tq = np.array([lo + b * (hi - lo) for lo, hi, b in checks])
-        rc, _, wc = _centres(ratios, np.array([1.0, 2.0]), speeds)
-        rc, wc = rc[:, 0, :], wc[:, 0, :]
-        parts.append(np.broadcast_arrays(rc[:, None, :], tq[None, :, None], wc[:, None, :]))
+    rc, _, wc = _centres(ratios, np.array([1.0, 2.0]), speeds)
+    rc, wc = rc[:, 0, :], wc[:, 0, :]
+    groups = {"centre": [c for c in checks if c[3] == "centre"], "node": [c for c in checks if c[3] == "node"]}
+    for where, group in groups.items():
+        if group:
+            tq = np.array([lo + b * (hi - lo) for lo, hi, b, _ in group])
+            r = rc if where == "centre" else np.broadcast_to(np.asarray(ratios)[:, None], (len(ratios), wc.shape[1]))
+            w = wc if where == "centre" else np.broadcast_to(wc[:1], r.shape)
+            parts.append(np.broadcast_arrays(r[:, None, :], tq[None, :, None], w[:, None, :]))
     flat = [np.concatenate([p[q].ravel() for p in parts]) for q in range(3)]
     points = map_points(variator, law, *flat, reverse=reverse, options=options)
     nodes, checked, start = {}, {}, 0
@@ -565,26 +576,36 @@ def _solve_columns(variator, law, ratios, torques, checks, speeds, reverse, opti
         block = {a: points[a][:size].reshape(shape) for a in _ARRAYS}
         nodes = {float(t): {a: block[a][:, j, :] for a in _ARRAYS} for j, t in enumerate(torques)}
         start = size
-    if len(checks):
-        shape = parts[-1][0].shape
-        eff = points["efficiency"][start:].reshape(shape)
-        valid = points["valid"][start:].reshape(shape)
-        checked = {c: (eff[:, q, :], valid[:, q, :]) for q, c in enumerate(checks)}
+    for p, group in zip(parts[1 if len(torques) else 0:], [g for g in groups.values() if g], strict=True):
+        shape = p[0].shape
+        size = math.prod(shape)
+        eff = points["efficiency"][start:start + size].reshape(shape)
+        valid = points["valid"][start:start + size].reshape(shape)
+        checked.update({c: (eff[:, q, :], valid[:, q, :]) for q, c in enumerate(group)})
+        start += size
     return nodes, checked
 
 
 def _kink_cells(variator, law, ratios, torques, reverse, options) -> set:
-    """Torque cells that the law's pressure cap crosses at some ratio node (from the law alone)."""
+    """Torque cells that the law's pressure cap crosses in some ratio cell (from the law alone).
+
+    The cap torque moves with the ratio, so a (ratio, torque) cell is crossed where its four
+    corners do not all agree on whether the cap binds.
+    """
     R, T = np.meshgrid(ratios, torques, indexing="ij")
-    limited = law.normal_load(variator, R, T, reverse=reverse, options=options).pressure_limited
-    return set(np.flatnonzero((limited[:, :-1] != limited[:, 1:]).any(axis=0)).tolist())
+    limited = law.normal_load(variator, R, T, reverse=reverse, options=options).pressure_limited.astype(int)
+    corners = limited[:-1, :-1] + limited[1:, :-1] + limited[:-1, 1:] + limited[1:, 1:]
+    return set(np.flatnonzero(((corners > 0) & (corners < 4)).any(axis=0)).tolist())
 
 
 def _assemble(torques, nodes, checked, cell_tolerance):
     """The arrays of one direction on the torque axis ``torques`` from solved columns, with the cell check.
 
-    ``checked`` maps each cell ``(t_lo, t_hi)`` to its check points ``{b: (efficiency, valid)}``;
-    the cell error is the largest over them (NaN if a point is not valid).
+    ``checked`` maps each cell ``(t_lo, t_hi)`` to its check points ``{(b, where): (efficiency,
+    valid)}``; the cell error is the estimated in-cell bound: the centre error times
+    :data:`_CENTRE_FACTOR` and, where checked, the largest quarter-point error (at the ratio
+    centre and on the two ratio-node edges of the cell) times :data:`_KINK_FACTOR`, whichever
+    is larger; NaN if a point is not valid.
     """
     out = {a: np.stack([nodes[t][a] for t in torques], axis=1) for a in _ARRAYS}
     shape = out["valid"].shape
@@ -600,14 +621,26 @@ def _assemble(torques, nodes, checked, cell_tolerance):
         c = _corners(loss)  # order: ratio (lo, hi) x torque (lo, hi) x speed (lo, hi)
         low = np.mean([c[0], c[1], c[4], c[5]], axis=0)  # ratio and speed at weights 1/2, lower torque
         high = np.mean([c[2], c[3], c[6], c[7]], axis=0)
+        n_w = loss.shape[2]
+        speed_mid = 0.5 * (loss[:, :, :-1] + loss[:, :, 1:]) if n_w > 1 else loss  # ratio nodes, speed 1/2
         error = np.zeros(low.shape)
         all_valid = corners_valid.copy()
         for j, cell in enumerate(cells):
-            for b, (eff, valid) in checked[cell].items():
+            kink = len(checked[cell]) > 1
+            for (b, where), (eff, valid) in checked[cell].items():
                 tq = cell[0] + b * (cell[1] - cell[0])
-                interpolated = 1.0 - (low[:, j, :] + b * (high[:, j, :] - low[:, j, :])) / tq
-                error[:, j, :] = np.maximum(error[:, j, :], np.abs(interpolated - eff))
-                all_valid[:, j, :] &= valid
+                if where == "centre":
+                    interpolated = 1.0 - (low[:, j, :] + b * (high[:, j, :] - low[:, j, :])) / tq
+                    e = np.abs(interpolated - eff)
+                    bound = np.maximum(_CENTRE_FACTOR * e if b == 0.5 else 0.0, _KINK_FACTOR * e if kink else 0.0)
+                    ok = valid
+                else:  # on the ratio nodes: both edges of every ratio cell
+                    interpolated = 1.0 - (speed_mid[:, j, :] + b * (speed_mid[:, j + 1, :] - speed_mid[:, j, :])) / tq
+                    e = _KINK_FACTOR * np.abs(interpolated - eff)
+                    bound = np.maximum(e[:-1], e[1:])
+                    ok = valid[:-1] & valid[1:]
+                error[:, j, :] = np.maximum(error[:, j, :], bound)
+                all_valid[:, j, :] &= ok
         error = np.where(all_valid, error, np.nan)
         trusted = all_valid & (error <= cell_tolerance)
     out["cell_error"] = _pad(error, shape, np.nan)
@@ -628,11 +661,16 @@ def _limiting_failures(part, n_cells):
 def _solve_grid(variator, law, ratios, torques, speeds, options, cell_tolerance, refine):
     """Both directions on a torque axis refined where the cell check fails: ``(torques, arrays)``.
 
-    Each of at most ``refine`` rounds inserts the mid-point of every torque cell whose failed
+    The law's ratio-independent kinks (``law.knee_torques``, e.g. the proportional law's
+    preload knee) become torque nodes first. Each of at most ``refine`` rounds inserts the
+    mid-point of every torque cell whose failed
     check ends the trusted run of some (ratio, speed) column (a kink of the law, such as the
     pressure cap or the preload knee, lies there), solving only the new nodes and cells.
     """
     torques = [float(t) for t in torques]
+    knees = getattr(law, "knee_torques", None)  # a kink of the law at every ratio: a node there
+    if callable(knees) and len(torques) > 1:
+        torques = sorted(set(torques) | {float(t) for t in knees(variator, options) if torques[0] < t < torques[-1]})
     check = math.isfinite(cell_tolerance) and len(torques) > 1
     nodes = {d: {} for d in _DIRECTIONS}
     points = {d: {} for d in _DIRECTIONS}
@@ -642,12 +680,14 @@ def _solve_grid(variator, law, ratios, torques, speeds, options, cell_tolerance,
         plan = {}
         for d in _DIRECTIONS:
             kinks = _kink_cells(variator, law, ratios, torques, d == "reverse", options) if check else set()
-            plan[d] = {cell: (_KINK if j in kinks else _CENTRE) for j, cell in enumerate(cells)}
-            todo = [(lo, hi, b) for (lo, hi), bs in plan[d].items() for b in bs if (lo, hi, b) not in points[d]]
+            plan[d] = {cell: ([(b, w) for b in _KINK for w in ("centre", "node")] if j in kinks
+                              else [(0.5, "centre")]) for j, cell in enumerate(cells)}
+            todo = [(lo, hi, b, w) for (lo, hi), bs in plan[d].items() for b, w in bs
+                    if (lo, hi, b, w) not in points[d]]
             n, c = _solve_columns(variator, law, ratios, new_torques, todo, speeds, d == "reverse", options)
             nodes[d].update(n)
             points[d].update(c)
-        parts = {d: _assemble(torques, nodes[d], {cell: {b: points[d][(*cell, b)] for b in bs}
+        parts = {d: _assemble(torques, nodes[d], {cell: {bw: points[d][(*cell, *bw)] for bw in bs}
                                                   for cell, bs in plan[d].items()}, cell_tolerance)
                  for d in _DIRECTIONS}
         if not check or round_ == refine:
@@ -686,13 +726,14 @@ def compute_efficiency_map(
         Input speed nodes, > 0, increasing (default :data:`DEFAULT_SPEEDS_RPM`). [rad/s]
     options : ModelOptions, optional
     cell_tolerance : float, optional
-        The a-posteriori check: a cell is trusted if the interpolated efficiency at its centre
-        is within this of the direct solve there (and its corners are valid); ``inf`` skips
-        the check (the cells with valid corners are trusted). [-]
+        The a-posteriori check: a cell is trusted if its corners and check points are valid
+        and its estimated bound of :math:`|\\Delta\\nu|` (see :class:`EfficiencyMap`) is within
+        this; ``inf`` skips the check (the cells with valid corners are trusted). [-]
     refine : int, optional
         Rounds of torque refinement: each inserts the mid-point of every torque cell whose
         failed check limits the capacity of some (ratio, speed) column. The map's torque axis
-        is then the given nodes plus the inserted ones; 0 keeps the given nodes.
+        is then the given nodes, the law's knee torques (``law.knee_torques``, if it has them)
+        and the inserted ones; 0 inserts no mid-points.
 
     Returns
     -------
