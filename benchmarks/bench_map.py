@@ -95,7 +95,7 @@ def main() -> None:
         problem.kers_boost(12.0)  # compile / load the kernel
         t = _median(lambda p=problem: p.kers_boost(12.0), 30)
         start = problem.kers.flywheel.min_energy
-        period = _median(lambda p=problem: p._period(start, 12.0, p._outputs()), 200)
+        period = _median(lambda p=problem, e=start: p._period(e, 12.0, p._outputs()), 200)
         print(f"one FTP-75 simulation, {label:24s} {1e3 * t:8.3f} ms (periodic steady state); "
               f"one period of {len(problem.road_load.time_step)} steps {1e6 * period:7.1f} us")
 

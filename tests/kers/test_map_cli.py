@@ -30,7 +30,7 @@ def test_map_json_keys_and_nesting(capsys, tmp_path):
     eff = np.array(data["efficiency_forward"], dtype=float)  # None -> nan
     # the torque axis holds the given nodes and those the refinement inserted
     torques = data["input_torque_nm"]
-    assert set([10.0, 60.0, 300.0]) <= set(torques) and eff.shape == (3, len(torques), 2)
+    assert {10.0, 60.0, 300.0} <= set(torques) and eff.shape == (3, len(torques), 2)
     assert np.array(data["cell_trusted"]["reverse"]).shape == eff.shape
     valid = np.array(data["valid"]["forward"])
     assert np.array_equal(np.isfinite(eff), valid)

@@ -31,6 +31,7 @@ loads a stale map. See docs/kers-map.md.
 
 from __future__ import annotations
 
+import itertools
 import math
 import warnings
 from dataclasses import dataclass, fields
@@ -614,7 +615,7 @@ def _assemble(torques, nodes, checked, cell_tolerance):
         out["cell_error"] = np.full(shape, np.nan)
         out["cell_trusted"] = _pad(corners_valid, shape, False)
         return out
-    cells = list(zip(torques[:-1], torques[1:], strict=True))
+    cells = list(itertools.pairwise(torques))
     T = np.asarray(torques)[None, :, None]
     with np.errstate(invalid="ignore"):
         loss = np.where(out["valid"], (1.0 - out["efficiency"]) * T, np.nan)  # what the lookup interpolates
@@ -676,7 +677,7 @@ def _solve_grid(variator, law, ratios, torques, speeds, options, cell_tolerance,
     points = {d: {} for d in _DIRECTIONS}
     new_torques = list(torques)
     for round_ in range(refine + 1):
-        cells = list(zip(torques[:-1], torques[1:], strict=True)) if check else []
+        cells = list(itertools.pairwise(torques)) if check else []
         plan = {}
         for d in _DIRECTIONS:
             kinks = _kink_cells(variator, law, ratios, torques, d == "reverse", options) if check else set()
