@@ -31,6 +31,7 @@ loads a stale map. See docs/kers-map.md.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import warnings
@@ -547,14 +548,15 @@ _CENTRE_FACTOR = 2.0
 _KINK_FACTOR = 4.0 / 3.0
 
 
-def _solve_columns(variator, law, ratios, torques, checks, speeds, reverse, options):
+def _solve_columns(variator, law, ratios, torques, checks, speeds, reverse, options, need=None):
     """Direct solves of whole torque columns: the nodes at ``torques`` and the check points ``checks``.
 
     ``checks`` holds ``(t_lo, t_hi, b, where)``: the point at torque weight ``b`` of that torque
     cell, at the centres of the speed cells and of the ratio cells (``where = "centre"``) or at
     the ratio nodes (``"node"``). Returns ``(nodes, points)``: ``{torque: {array: (n_s, n_w)}}``
     and ``{check: (efficiency, valid)}`` with arrays of shape (n_s - 1, n_wc) (centres) or
-    (n_s, n_wc) (nodes); one batch.
+    (n_s, n_wc) (nodes); one batch. ``need(check)``, if given, is the mask of the check's
+    points worth solving (the others are left invalid, unsolved).
     """
     parts = []
     if len(torques):
@@ -569,7 +571,19 @@ def _solve_columns(variator, law, ratios, torques, checks, speeds, reverse, opti
             w = wc if where == "centre" else np.broadcast_to(wc[:1], r.shape)
             parts.append(np.broadcast_arrays(r[:, None, :], tq[None, :, None], w[:, None, :]))
     flat = [np.concatenate([p[q].ravel() for p in parts]) for q in range(3)]
-    points = map_points(variator, law, *flat, reverse=reverse, options=options)
+    mask = np.ones(flat[0].size, dtype=bool)
+    if need is not None:
+        start = math.prod(parts[0][0].shape) if len(torques) else 0
+        for group in (g for g in groups.values() if g):
+            m = np.stack([need(c) for c in group], axis=1).ravel()  # the layout of the group's points
+            mask[start:start + m.size] = m
+            start += m.size
+    solved = map_points(variator, law, *(f[mask] for f in flat), reverse=reverse, options=options)
+    points = {}
+    for key, value in solved.items():
+        full = np.zeros(mask.size, dtype=value.dtype) if value.dtype == bool else np.full(mask.size, np.nan)
+        full[mask] = value
+        points[key] = full
     nodes, checked, start = {}, {}, 0
     if len(torques):
         shape = parts[0][0].shape
@@ -659,6 +673,21 @@ def _limiting_failures(part, n_cells):
     return set(first[failed].tolist())
 
 
+def _needed(nodes, check) -> np.ndarray:
+    """Mask of a check's points inside cells whose corners are all valid (see :func:`_solve_columns`)."""
+    lo, hi, _, where = check
+    valid = nodes[lo]["valid"] & nodes[hi]["valid"]  # (n_s, n_w): both torque corners
+    if valid.shape[1] > 1:
+        valid = valid[:, :-1] & valid[:, 1:]  # both speed corners
+    cells = valid[:-1] & valid[1:]  # both ratio corners: (n_s - 1, n_wc)
+    if where == "centre":
+        return cells
+    out = np.zeros(valid.shape, dtype=bool)  # a ratio node serves the cells on either side
+    out[:-1] |= cells
+    out[1:] |= cells
+    return out
+
+
 def _solve_grid(variator, law, ratios, torques, speeds, options, cell_tolerance, refine):
     """Both directions on a torque axis refined where the cell check fails: ``(torques, arrays)``.
 
@@ -685,9 +714,12 @@ def _solve_grid(variator, law, ratios, torques, speeds, options, cell_tolerance,
                               else [(0.5, "centre")]) for j, cell in enumerate(cells)}
             todo = [(lo, hi, b, w) for (lo, hi), bs in plan[d].items() for b, w in bs
                     if (lo, hi, b, w) not in points[d]]
-            n, c = _solve_columns(variator, law, ratios, new_torques, todo, speeds, d == "reverse", options)
+            n, _ = _solve_columns(variator, law, ratios, new_torques, [], speeds, d == "reverse", options)
             nodes[d].update(n)
-            points[d].update(c)
+            if todo:  # check points only in cells whose corners are valid (the others are not trusted)
+                need = functools.partial(_needed, nodes[d])
+                _, c = _solve_columns(variator, law, ratios, [], todo, speeds, d == "reverse", options, need)
+                points[d].update(c)
         parts = {d: _assemble(torques, nodes[d], {cell: {bw: points[d][(*cell, *bw)] for bw in bs}
                                                   for cell, bs in plan[d].items()}, cell_tolerance)
                  for d in _DIRECTIONS}
