@@ -31,8 +31,9 @@ FIGURE_STEM = "efficiency_maps"
 CSV_FILE = "beyond_map.csv"
 FILES = (f"{FIGURE_STEM}.png", f"{FIGURE_STEM}.svg", CSV_FILE)
 CAPTION = ("Efficiency maps (forward power flow, proportional clamping law, 2000 rpm input speed) of the three "
-            "variators: filled contours of the efficiency over ratio and input torque; black line: torque capacity "
-            "(gross slip or the 2.7 GPa pressure cap beyond); hatched: the pressure cap binds.")
+            "variators: filled contours of the efficiency over ratio and input torque; black line: top of the trusted "
+            "torque range (gross slip, or an interpolation error the map cannot bound to 2e-3, beyond); hatched: the "
+            "2.7 GPa pressure cap binds.")
 _RAD_S_PER_RPM = 2.0 * math.pi / 60.0
 
 
@@ -156,7 +157,8 @@ def compute_beyond_map(settings, article: Mapping, *, step: Callable[[str], None
                 add(name, model, cycle_name, True, run_kers(dragged, vm, cycle, **kw).result)
     grid = (f"{ratios.size} ratios x {torques.size} input torques ({torques[0]:g}-{torques[-1]:g} N m, geometric) x "
             f"{speeds.size} input speeds ({speeds[0] / _RAD_S_PER_RPM:.0f}-{speeds[-1] / _RAD_S_PER_RPM:.0f} rpm, geometric), "
-            "both power flows")
+            "both power flows; torque nodes inserted where the a-posteriori interpolation check asks "
+            "(docs/kers-map.md)")
     return BeyondMap(tuple(rows), maps, grid, tuple(settings.variators), tuple(settings.cycles), bool(settings.quick))
 
 
@@ -191,7 +193,8 @@ def _intro(beyond: BeyondMap) -> str:
             "`proportional` (F_N = max(2 kN, T/(m n t_d r0)), t_d = 0.8 of the smallest saturation coefficient) and "
             "`cam` (F_N = 2 kN + k T); every law caps the peak Hertz pressure at 2.7 GPa. The final multiplier ratio is "
             + ("that of the article's model in each row (quick run: no search)." if beyond.quick else "optimised for each row.") + " No step runs in gross slip or on an invalid map point: the torque is limited to "
-            "the map's capacity and the refused propshaft energy is reported (`limited`). The last column adds the "
+            "the map's trusted range (where the interpolation is within 2e-3 of the physics) and the refused propshaft "
+            "energy is reported (`limited`). The last column adds the "
             f"flywheel drag model (windage at 1 kPa and bearing drag, about 16-82 W over 12-24 krpm). Map grid: {beyond.grid}. "
             "Laws, map and loss model: docs/kers-map.md.")
 
