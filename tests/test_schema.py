@@ -115,7 +115,7 @@ def test_component_errors_are_renamed_to_the_file_key_in_file_units():
     ("vehicle", "[vehicle]\n[clamping]\nlaw = 'magic'\n", "clamping.law"),
     ("engine", "[engine]\nform = 'power_fraction'\nrated_power_kw = 'big'\n", "engine.rated_power_kw"),
     ("engine", ("[engine]\nform = 'willans'\ndisplacement_l = 1.2\nwillans_efficiency = 0.4\nidle_speed_rpm = 800\n"
-               "[engine.full_load]\nspeed_rpm = [800, 'x']\ntorque_n_m = [90, 100]\n"), "engine.full_load.speed_rpm[1]"),
+               "[engine.full_load]\nspeed_rpm = [800, 'x']\ntorque_nm = [90, 100]\n"), "engine.full_load.speed_rpm[1]"),
     ("study", "[options]\nratio_nodes = 1\n", "options.ratio_nodes"),
     ("study", "[optimise]\ntol = 0\n", "optimise.tol"),
     ("study", "[[parameter]]\npath = 'flywheel.inertia_kg_m2'\nrange = {start = 1, stop = 2, num = 2.5}\n",

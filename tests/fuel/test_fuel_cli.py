@@ -41,8 +41,8 @@ def test_json_engine_rebuilds_the_engine(capsys, tmp_path):
     path.write_text(
         "[engine]\nform = 'bsfc_map'\n"
         f"idle_speed_rpm = {e['idle_speed_rpm']!r}\nidle_fuel_rate_g_per_s = {e['idle_fuel_rate_g_per_s']!r}\n"
-        f"[engine.full_load]\nspeed_rpm = {e['full_load']['speed_rpm']}\ntorque_n_m = {e['full_load']['torque_n_m']}\n"
-        f"[engine.map]\nspeed_rpm = {e['speed_rpm']}\ntorque_n_m = {e['torque_n_m']}\nfuel_rate_g_per_s = [{rows}]\n"
+        f"[engine.full_load]\nspeed_rpm = {e['full_load']['speed_rpm']}\ntorque_nm = {e['full_load']['torque_nm']}\n"
+        f"[engine.map]\nspeed_rpm = {e['speed_rpm']}\ntorque_nm = {e['torque_nm']}\nfuel_rate_g_per_s = [{rows}]\n"
     )
     assert main(["fuel", "--cycle", "hwfet", "--engine", str(path), "--json"]) == 0
     again = json.loads(capsys.readouterr().out)
@@ -75,7 +75,7 @@ def test_vehicle_file_with_kers_and_gearbox_tables(capsys, tmp_path):
     [
         ("[engine]\nform = 'power_fraction'\nrated_power_kw = -5\n", ".toml"),
         ("[engine]\nform = 'jet'\n", ".toml"),
-        ("# idle_speed_rpm = 800\nspeed_rpm,torque_n_m,fuel_rate_g_per_s\n800,0,-1\n", ".csv"),
+        ("# idle_speed_rpm = 800\nspeed_rpm,torque_nm,fuel_rate_g_per_s\n800,0,-1\n", ".csv"),
         ("form = 'x'\n", ".json"),
     ],
 )

@@ -155,8 +155,8 @@ def test_bad_full_load_and_willans_raise():
 CSV_OK = """# idle_speed_rpm = 800
 # idle_fuel_rate_g_per_s = 0.1
 # full_load_speed_rpm = 800 3000 6000
-# full_load_torque_n_m = 70 100 85
-speed_rpm,torque_n_m,fuel_rate_g_per_s
+# full_load_torque_nm = 70 100 85
+speed_rpm,torque_nm,fuel_rate_g_per_s
 800,0,0.1
 800,100,0.9
 6000,0,0.8
@@ -176,10 +176,10 @@ def test_csv_engine_round_trip():
         (CSV_OK.replace("6000,100,3.5", "6000,100,-3.5"), "fuel_rate"),
         (CSV_OK.replace("# idle_speed_rpm = 800\n", ""), "idle_speed_rpm"),
         (CSV_OK.replace("6000,100,3.5\n", ""), "rows"),
-        (CSV_OK.replace("torque_n_m,fuel_rate_g_per_s", "torque_n_m,fuel_g"), "header"),
+        (CSV_OK.replace("torque_nm,fuel_rate_g_per_s", "torque_nm,fuel_g"), "header"),
         (CSV_OK.replace("800,100,0.9", "800,100,abc"), "row 3"),
         (CSV_OK.replace("# idle_speed_rpm", "# idle_rpm"), "idle_rpm"),
-        (CSV_OK.replace("70 100 85", "70 100 x"), "full_load_torque_n_m"),
+        (CSV_OK.replace("70 100 85", "70 100 x"), "full_load_torque_nm"),
         (CSV_OK.replace("800 3000 6000", "1000 3000 6000"), "full_load speed"),
     ],
 )
@@ -211,15 +211,15 @@ idle_speed_rpm = 800
 idle_fuel_rate_g_per_s = 0.1
 [engine.full_load]
 speed_rpm = [800, 6000]
-torque_n_m = [70, 85]
+torque_nm = [70, 85]
 [engine.map]
 speed_rpm = [800, 6000]
-torque_n_m = [0, 100]
+torque_nm = [0, 100]
 bsfc_g_per_kwh = [[400, 300], [450, 320]]
 """)
-    with pytest.raises(InputError, match="torque_n_m"):
+    with pytest.raises(InputError, match="torque_nm"):
         load_engine(path)
-    path.write_text(path.read_text().replace("torque_n_m = [0, 100]", "torque_n_m = [10, 100]"))
+    path.write_text(path.read_text().replace("torque_nm = [0, 100]", "torque_nm = [10, 100]"))
     e = load_engine(path)
     # 300 g/kWh at 800 rpm and 100 N m: 300 * 8.378 kW / 3600 = 0.698 g/s
     assert e.fuel_rate[0, 1] == pytest.approx(300 * 800 * RAD_S_PER_RPM * 100 / 1e3 / 3.6e6, rel=1e-12)

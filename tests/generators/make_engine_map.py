@@ -59,11 +59,11 @@ def text() -> str:
         f"# idle_speed_rpm = {IDLE_RPM:g}",
         f"# idle_fuel_rate_g_per_s = {idle:.6g}",
         "# full_load_speed_rpm = " + " ".join(f"{x:g}" for x in FULL_LOAD_RPM),
-        "# full_load_torque_n_m = " + " ".join(f"{x:g}" for x in FULL_LOAD_NM),
+        "# full_load_torque_nm = " + " ".join(f"{x:g}" for x in FULL_LOAD_NM),
         ("# source = synthetic map of toroidal (tests/generators/make_engine_map.py): Willans line e = 0.40 "
          "(Guzzella & Sciarretta 2013), friction mep of Heywood 1988 ch. 13, throttling and full-load enrichment [P], "
          "full-load curve through the Mitsubishi Mirage 1.2 rated points; see PROVENANCE.md"),
-        "speed_rpm,torque_n_m,fuel_rate_g_per_s",
+        "speed_rpm,torque_nm,fuel_rate_g_per_s",
     ]
     for i in range(MAP_RPM.size):
         for j in range(MAP_NM.size):

@@ -77,7 +77,7 @@ def test_kers_without_law_is_the_article(capsys):
 
 
 def test_vehicle_file_clamping_and_flywheel_loss_tables():
-    doc = {"vehicle": city_car_table(), "clamping": {"law": "cam", "preload_n": 1500.0, "gain_n_per_n_m": 90.0,
+    doc = {"vehicle": city_car_table(), "clamping": {"law": "cam", "preload_n": 1500.0, "gain_n_per_nm": 90.0,
                                                      "max_pressure_pa": 2.5e9},
            "flywheel_loss": {"housing_pressure_pa": 500.0, "bearing_bore_m": 0.012}}
     setup = driveline_from_dict(doc)
@@ -93,7 +93,7 @@ def test_vehicle_file_clamping_and_flywheel_loss_tables():
 @pytest.mark.parametrize("table, key", [
     ({"clamping": {"preload_n": 1.0}}, "law"),
     ({"clamping": {"law": "hydraulic"}}, "law"),
-    ({"clamping": {"law": "optimal", "gain_n_per_n_m": 5.0}}, "gain_n_per_n_m"),
+    ({"clamping": {"law": "optimal", "gain_n_per_nm": 5.0}}, "gain_n_per_nm"),
     ({"clamping": {"law": "cam", "preload_n": -3.0}}, "preload"),
     ({"flywheel_loss": {"model": "magic"}}, "model"),
     ({"flywheel_loss": {"rotor_radius": 0.1}}, "rotor_radius"),

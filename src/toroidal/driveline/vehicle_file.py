@@ -25,13 +25,13 @@ Layout (see ``examples/city_car.toml``)::
     ratio = 21.0                   # optional: fixed tau_FM; omitted -> optimised
 
     [clutch]                       # optional
-    torque_capacity_n_m = 500.0
+    torque_capacity_nm = 500.0
 
     [clamping]                     # optional: the KERS then runs on the variator's efficiency map
     law = "proportional"           # "optimal", "proportional" or "cam" (required in the table)
     preload_n = 2000.0             # proportional, cam
     saturation_fraction = 0.8      # proportional, cam (default gain)
-    gain_n_per_n_m = 250.0         # cam (default: from saturation_fraction)
+    gain_n_per_nm = 250.0         # cam (default: from saturation_fraction)
     min_normal_load_n = 2000.0     # optimal
     max_pressure_pa = 2.7e9        # all laws
 
@@ -115,14 +115,14 @@ FINAL_MULTIPLIER_TABLE = Table("final_multiplier", (
     _source(FinalMultiplier),
 ))
 CLUTCH_TABLE = Table("clutch", (
-    Key("torque_capacity_n_m", attr="torque_capacity", unit="N m", default=LibraryDefault(Clutch, "torque_capacity")),
+    Key("torque_capacity_nm", attr="torque_capacity", unit="N m", default=LibraryDefault(Clutch, "torque_capacity")),
     _source(Clutch),
 ))
 CLAMPING_TABLE = Table("clamping", (
     Key("law", "string", choices=_law_names, required=True),
     Key("preload_n", attr="preload", unit="N"),
     Key("saturation_fraction"),
-    Key("gain_n_per_n_m", attr="gain", unit="N/(N m)"),
+    Key("gain_n_per_nm", attr="gain", unit="N/(N m)"),
     Key("min_normal_load_n", attr="min_normal_load", unit="N"),
     Key("max_pressure_pa", attr="max_pressure", unit="Pa"),
 ))
@@ -130,7 +130,7 @@ CLAMPING_TABLE = Table("clamping", (
 _LAW_KEYS = {
     "optimal": ("min_normal_load_n", "max_pressure_pa"),
     "proportional": ("preload_n", "saturation_fraction", "max_pressure_pa"),
-    "cam": ("preload_n", "gain_n_per_n_m", "saturation_fraction", "max_pressure_pa"),
+    "cam": ("preload_n", "gain_n_per_nm", "saturation_fraction", "max_pressure_pa"),
 }
 
 

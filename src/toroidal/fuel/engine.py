@@ -152,7 +152,7 @@ class FullLoadCurve:
             )
 
     def to_dict(self) -> dict:
-        return {"speed_rpm": np.round(self.speed / RAD_S_PER_RPM, 9).tolist(), "torque_n_m": self.torque.tolist()}
+        return {"speed_rpm": np.round(self.speed / RAD_S_PER_RPM, 9).tolist(), "torque_nm": self.torque.tolist()}
 
 
 def _speed_power(speed, power):

@@ -11,16 +11,16 @@ TOML (any of the three forms; commented examples in ``examples/engine_*.toml``):
 
     power_fraction: rated_power_kw, power_fraction (list), efficiency (list), idle_fuel_power_kw
     bsfc_map:       idle_speed_rpm, idle_fuel_rate_g_per_s, displacement_l (optional),
-                    [engine.full_load] speed_rpm, torque_n_m;
-                    [engine.map] speed_rpm, torque_n_m and fuel_rate_g_per_s or bsfc_g_per_kwh
+                    [engine.full_load] speed_rpm, torque_nm;
+                    [engine.map] speed_rpm, torque_nm and fuel_rate_g_per_s or bsfc_g_per_kwh
                     (one row per speed, one column per torque)
     willans:        displacement_l, willans_efficiency, friction_mep_bar (3 numbers),
                     pumping_mep_bar, idle_speed_rpm, [engine.full_load]
 
 CSV (a BSFC map only, as ``src/toroidal/data/engines/si_1l2_synthetic.csv``): metadata lines
 ``# key = value`` (``idle_speed_rpm``, ``idle_fuel_rate_g_per_s``, ``full_load_speed_rpm`` and
-``full_load_torque_n_m`` as space-separated lists; optional ``name``, ``fuel``,
-``displacement_l``, ``source``), a header ``speed_rpm,torque_n_m,fuel_rate_g_per_s`` (or
+``full_load_torque_nm`` as space-separated lists; optional ``name``, ``fuel``,
+``displacement_l``, ``source``), a header ``speed_rpm,torque_nm,fuel_rate_g_per_s`` (or
 ``bsfc_g_per_kwh`` as the third column), then one row per node of the full speed x torque grid.
 
 Unknown keys, missing keys and bad values raise :class:`~toroidal.errors.InputError` naming
@@ -77,11 +77,11 @@ _COMMON = (
 )
 _FULL_LOAD = Table("full_load", (
     Key("speed_rpm", "numbers", unit="rpm", factor=_RPM, required=True),
-    Key("torque_n_m", "numbers", unit="N m", required=True),
+    Key("torque_nm", "numbers", unit="N m", required=True),
 ), required=True)
 _MAP = Table("map", (
     Key("speed_rpm", "numbers", unit="rpm", required=True),  # kept in rpm: the BSFC conversion needs it
-    Key("torque_n_m", "numbers", unit="N m", required=True),
+    Key("torque_nm", "numbers", unit="N m", required=True),
     Key("fuel_rate_g_per_s", "rows", unit="g/s"),
     Key("bsfc_g_per_kwh", "rows", unit="g/kWh"),
 ), required=True)
@@ -123,7 +123,7 @@ def _map_rates(where: str, speed_rpm: np.ndarray, torque: np.ndarray, table: np.
     if kind == "fuel_rate_g_per_s":
         return table * 1e-3
     if (torque <= 0).any():
-        raise InputError(f"{where}.torque_n_m", torque.tolist(), "torques > 0 N m with a BSFC table (BSFC is infinite at zero torque)")
+        raise InputError(f"{where}.torque_nm", torque.tolist(), "torques > 0 N m with a BSFC table (BSFC is infinite at zero torque)")
     if (table <= 0).any():
         i, j = np.argwhere(table <= 0)[0]
         raise InputError(f"{where}.bsfc_g_per_kwh[{i}][{j}]", float(table[i, j]), "a BSFC > 0 g/kWh")
@@ -157,7 +157,7 @@ def _engine(form: str, kw: dict, where: str):
     if form == "power_fraction":
         return PowerFractionEngine(**kw)
     full_load = kw.pop("full_load")
-    kw["full_load"] = FullLoadCurve(np.array(full_load["speed_rpm"]), np.array(full_load["torque_n_m"]))
+    kw["full_load"] = FullLoadCurve(np.array(full_load["speed_rpm"]), np.array(full_load["torque_nm"]))
     if form == "willans":
         if "friction_mep" in kw:
             kw["friction_mep"] = tuple(kw["friction_mep"])
@@ -167,7 +167,7 @@ def _engine(form: str, kw: dict, where: str):
     kinds = [k for k in ("fuel_rate_g_per_s", "bsfc_g_per_kwh") if k in table]
     if len(kinds) != 1:
         raise InputError(mwhere, sorted(table), "exactly one of fuel_rate_g_per_s or bsfc_g_per_kwh")
-    speed_rpm, torque = np.array(table["speed_rpm"]), np.array(table["torque_n_m"])
+    speed_rpm, torque = np.array(table["speed_rpm"]), np.array(table["torque_nm"])
     values = np.array(table[kinds[0]])
     if values.shape != (speed_rpm.size, torque.size):
         raise InputError(f"{mwhere}.{kinds[0]}", f"table of shape {values.shape}",
@@ -197,7 +197,7 @@ def engine_record(engine) -> dict:
             "form": "bsfc_map",
             "name": engine.name,
             "speed_rpm": np.round(engine.speed / RAD_S_PER_RPM, 9).tolist(),
-            "torque_n_m": engine.torque.tolist(),
+            "torque_nm": engine.torque.tolist(),
             "fuel_rate_g_per_s": (engine.fuel_rate * 1e3).tolist(),
             "full_load": engine.full_load.to_dict(),
             "idle_speed_rpm": engine.idle_speed / RAD_S_PER_RPM,
@@ -224,7 +224,7 @@ def engine_record(engine) -> dict:
 
 
 _CSV_META = ("name", "fuel", "displacement_l", "idle_speed_rpm", "idle_fuel_rate_g_per_s",
-             "full_load_speed_rpm", "full_load_torque_n_m", "source")
+             "full_load_speed_rpm", "full_load_torque_nm", "source")
 
 
 def parse_engine_csv(text: str, *, origin: str = "engine CSV", name: str = "engine") -> BsfcMapEngine:
@@ -246,10 +246,10 @@ def parse_engine_csv(text: str, *, origin: str = "engine CSV", name: str = "engi
         body.append(line)
     rows = list(csv.reader(io.StringIO("\n".join(body))))
     if not rows:
-        raise InputError(origin, "no table", "a header speed_rpm,torque_n_m,fuel_rate_g_per_s and rows")
+        raise InputError(origin, "no table", "a header speed_rpm,torque_nm,fuel_rate_g_per_s and rows")
     header = [h.strip() for h in rows[0]]
-    if len(header) != 3 or header[:2] != ["speed_rpm", "torque_n_m"] or header[2] not in ("fuel_rate_g_per_s", "bsfc_g_per_kwh"):
-        raise InputError(f"{origin} header", ",".join(header), "speed_rpm,torque_n_m,fuel_rate_g_per_s (or bsfc_g_per_kwh)")
+    if len(header) != 3 or header[:2] != ["speed_rpm", "torque_nm"] or header[2] not in ("fuel_rate_g_per_s", "bsfc_g_per_kwh"):
+        raise InputError(f"{origin} header", ",".join(header), "speed_rpm,torque_nm,fuel_rate_g_per_s (or bsfc_g_per_kwh)")
     values = []
     for k, row in enumerate(rows[1:], start=2):
         if len(row) != 3:
@@ -272,7 +272,7 @@ def parse_engine_csv(text: str, *, origin: str = "engine CSV", name: str = "engi
     table[i, j] = arr[:, 2]
     if np.isnan(table).any():
         raise InputError(f"{origin} rows", "repeated or missing grid nodes", "each speed x torque node exactly once")
-    for key in ("idle_speed_rpm", "idle_fuel_rate_g_per_s", "full_load_speed_rpm", "full_load_torque_n_m"):
+    for key in ("idle_speed_rpm", "idle_fuel_rate_g_per_s", "full_load_speed_rpm", "full_load_torque_nm"):
         if key not in meta:
             raise InputError(f"{origin} # {key}", "missing", "a required metadata line '# key = value'")
 
@@ -293,7 +293,7 @@ def parse_engine_csv(text: str, *, origin: str = "engine CSV", name: str = "engi
         speed=speeds * RAD_S_PER_RPM,
         torque=torques,
         fuel_rate=_map_rates(origin, speeds, torques, table, header[2]),
-        full_load=FullLoadCurve(nums("full_load_speed_rpm") * RAD_S_PER_RPM, nums("full_load_torque_n_m")),
+        full_load=FullLoadCurve(nums("full_load_speed_rpm") * RAD_S_PER_RPM, nums("full_load_torque_nm")),
         idle_speed=num("idle_speed_rpm") * RAD_S_PER_RPM,
         idle_fuel_rate=num("idle_fuel_rate_g_per_s") * 1e-3,
         fuel=get_fuel(meta.get("fuel", "gasoline")),

@@ -366,7 +366,7 @@ class EfficiencyMap:
             parts.append(pd.DataFrame({
                 "direction": d,
                 "ratio": R.ravel(),
-                "input_torque_n_m": T.ravel(),
+                "input_torque_nm": T.ravel(),
                 "input_speed_rad_s": W.ravel(),
                 "efficiency": self.get("efficiency", rev).ravel(),
                 "normal_load_n": self.get("normal_load", rev).ravel(),
@@ -386,10 +386,10 @@ class EfficiencyMap:
     @classmethod
     def from_dataframe(cls, table, *, source: str = "") -> EfficiencyMap:
         """Inverse of :meth:`to_dataframe` (rows in any order)."""
-        table = table.sort_values(["direction", "ratio", "input_torque_n_m", "input_speed_rad_s"])
+        table = table.sort_values(["direction", "ratio", "input_torque_nm", "input_speed_rad_s"])
         ratio = np.unique(table["ratio"].to_numpy(float))
-        torque = np.unique(table["input_torque_n_m"].to_numpy(float))
-        if torque.size == 0 or np.isnan(table["input_torque_n_m"].to_numpy(float)).all():
+        torque = np.unique(table["input_torque_nm"].to_numpy(float))
+        if torque.size == 0 or np.isnan(table["input_torque_nm"].to_numpy(float)).all():
             torque = np.array([np.nan])
         speed = np.unique(table["input_speed_rad_s"].to_numpy(float))
         shape = (ratio.size, torque.size, speed.size)
