@@ -3,7 +3,12 @@
 The article optimises :math:`\\tau_{FM}` for each variator (section 5.3); docs/model.md §4.5 item 5
 asks for it per variator and per cycle. The boost is a piecewise-smooth function of
 :math:`\\tau_{FM}` (the strategy switches discretely), so a grid search over the bounds is
-done first and then refined by a bounded scalar search (Brent) around the best grid point.
+done first and then refined by a golden-section search around the best grid point.
+
+The refinement is written here rather than taken from :func:`scipy.optimize.minimize_scalar`:
+importing ``scipy.optimize`` costs about 0.3 s, a third of a ``toroidal kers`` run with its
+efficiency tables in the disk cache, and a golden-section search on a bracket of two grid
+steps is a few lines (Kiefer 1953; Press et al., *Numerical Recipes*, 3rd ed., §10.2).
 """
 
 from __future__ import annotations
@@ -11,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from toroidal.errors import InputError, check_positive
 from toroidal.kers.results import KersResult
@@ -22,6 +26,7 @@ __all__ = [
     "RATIO_BOUNDS",
     "RATIO_XTOL",
     "FinalMultiplierOptimum",
+    "golden_section_maximum",
     "optimise_final_multiplier",
 ]
 
@@ -109,15 +114,10 @@ def optimise_final_multiplier(
     lo = float(grid[max(best - 1, 0)])
     hi = float(grid[min(best + 1, grid.size - 1)])
     if hi > lo:
-        refined = minimize_scalar(
-            lambda x: -boost(x),
-            bounds=(lo, hi),
-            method="bounded",
-            options={"xatol": xtol},
-        )
-        n_eval += int(refined.nfev)
-        if -refined.fun > best_boost:
-            best_ratio, best_boost = float(refined.x), float(-refined.fun)
+        x, fx, n = golden_section_maximum(boost, lo, hi, xtol)
+        n_eval += n
+        if fx > best_boost:
+            best_ratio, best_boost = x, fx
     result = problem.run(best_ratio, **steady)
     return FinalMultiplierOptimum(
         ratio=best_ratio,
@@ -127,3 +127,43 @@ def optimise_final_multiplier(
         n_evaluations=n_eval + 1,
         result=result,
     )
+
+
+#: The golden ratio's conjugate, (sqrt(5) - 1) / 2. [-]
+_INV_PHI = 0.6180339887498949
+
+
+def golden_section_maximum(f, low: float, high: float, xtol: float):
+    """Maximum of a unimodal function on [low, high] by golden-section search.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(x) -> float``.
+    low, high : float
+        Bracket, low < high.
+    xtol : float
+        The search stops when the bracket is shorter than ``xtol``, > 0.
+
+    Returns
+    -------
+    x, fx : float
+        Best point evaluated and its value.
+    n_evaluations : int
+    """
+    a, b = float(low), float(high)
+    c, d = b - _INV_PHI * (b - a), a + _INV_PHI * (b - a)
+    fc, fd = f(c), f(d)
+    n = 2
+    while b - a > xtol:
+        if fc >= fd:  # the maximum lies in [a, d]
+            b, d, fd = d, c, fc
+            c = b - _INV_PHI * (b - a)
+            fc = f(c)
+        else:  # in [c, b]
+            a, c, fc = c, d, fd
+            d = a + _INV_PHI * (b - a)
+            fd = f(d)
+        n += 1
+    x, fx = (c, fc) if fc >= fd else (d, fd)
+    return float(x), float(fx), n

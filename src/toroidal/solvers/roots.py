@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import elementwise
 
 __all__ = ["ROOT_FATOL", "ROOT_MAXITER", "ROOT_XATOL", "RootResult", "find_roots", "find_roots_near"]
 
@@ -63,6 +62,9 @@ def find_roots(residual, lower, upper, *, args=(), xatol=ROOT_XATOL, fatol=ROOT_
     -------
     RootResult
     """
+    # imported here: scipy.optimize costs ~0.3 s of a command's start-up
+    from scipy.optimize import elementwise
+
     res = elementwise.find_root(
         residual,
         (lower, upper),

@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import elementwise
 
 from toroidal.columns import columns, unit
 from toroidal.display import ResultDisplay
@@ -382,6 +381,9 @@ def optimal_efficiency(
     z_opt = z2.copy()
     if interior.any():
         sel = np.flatnonzero(interior)
+        # imported here: scipy.optimize costs ~0.3 s of a command's start-up
+        from scipy.optimize import elementwise
+
         res = elementwise.find_minimum(
             negative_efficiency,
             (z1[sel], z2[sel], z3[sel]),
