@@ -21,7 +21,6 @@ and :func:`columns` names the columns from it (:func:`column_name`). The suffixe
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
 from typing import Any
 
 __all__ = ["DIMENSIONLESS", "UNIT_SUFFIXES", "column_name", "columns", "field_units", "unit"]
@@ -64,15 +63,12 @@ def field_units(obj_or_cls) -> dict[str, str]:
     return {f.name: f.metadata["unit"] for f in dataclasses.fields(obj_or_cls) if "unit" in f.metadata}
 
 
-def columns(obj, *, units: Mapping[str, str] | None = None, prefix: str = "", include_scalars: bool = False,
-            skip: tuple[str, ...] = ()) -> dict[str, Any]:
+def columns(obj, *, prefix: str = "", include_scalars: bool = False, skip: tuple[str, ...] = ()) -> dict[str, Any]:
     """``{column name: values}`` of the fields of the dataclass ``obj`` (see the module docstring).
 
     Parameters
     ----------
     obj : dataclass instance
-    units : mapping, optional
-        Units of fields that do not declare one in their metadata (declared ones win).
     prefix : str
         Put before every column name (``"input_"`` for the input contact).
     include_scalars : bool
@@ -89,7 +85,7 @@ def columns(obj, *, units: Mapping[str, str] | None = None, prefix: str = "", in
     """
     import numpy as np
 
-    declared = {**(units or {}), **field_units(obj)}
+    declared = field_units(obj)
     out = {}
     for f in dataclasses.fields(obj):
         value = getattr(obj, f.name)

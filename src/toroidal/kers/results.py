@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from toroidal.columns import unit
 from toroidal.display import ResultDisplay
 from toroidal.kers.stepper import MODE_NAMES
 
@@ -129,15 +130,15 @@ class KersHistory(ResultDisplay):
         Variator efficiency used in the step (NaN when idle). [-]
     """
 
-    time: np.ndarray
-    speed: np.ndarray
-    propshaft_speed: np.ndarray
-    demand_torque: np.ndarray
-    kers_torque: np.ndarray
-    flywheel_speed: np.ndarray
-    variator_ratio: np.ndarray
-    mode: np.ndarray
-    variator_efficiency: np.ndarray | None = None
+    time: np.ndarray = field(metadata=unit("s"))
+    speed: np.ndarray = field(metadata=unit("m/s"))
+    propshaft_speed: np.ndarray = field(metadata=unit("rad/s"))
+    demand_torque: np.ndarray = field(metadata=unit("N m"))
+    kers_torque: np.ndarray = field(metadata=unit("N m"))
+    flywheel_speed: np.ndarray = field(metadata=unit("rad/s"))
+    variator_ratio: np.ndarray = field(metadata=unit("-"))
+    mode: np.ndarray = field(metadata=unit("-"))
+    variator_efficiency: np.ndarray | None = field(default=None, metadata=unit("-"))
 
     @property
     def mode_name(self) -> np.ndarray:
@@ -155,9 +156,7 @@ class KersHistory(ResultDisplay):
 
         from toroidal.columns import columns
 
-        units = {"time": "s", "speed": "m/s", "propshaft_speed": "rad/s", "demand_torque": "N m",
-                 "kers_torque": "N m", "flywheel_speed": "rad/s", "variator_ratio": "-", "variator_efficiency": "-"}
-        table = columns(self, units=units)
+        table = columns(self)
         table["mode"] = pd.Categorical(self.mode_name, categories=list(MODE_NAMES))
         return pd.DataFrame(table)
 
