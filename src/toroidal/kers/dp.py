@@ -133,6 +133,7 @@ DEFAULT_OBJECTIVE = KersBoostObjective()
 # Globals, not closure cells: numba's cache key hashes the closure cells, and a compiled function
 # pickles differently in every process.
 _exchange = stepper.get_kernels("python")[0]
+_locate = map_lookup.locate
 _IDLE_MODE = stepper.IDLE
 _reward = _boost_reward
 
@@ -141,31 +142,26 @@ def _interp(x, nodes, values, inv_step):
     """Piecewise-linear interpolation, clamped; O(1) on uniform nodes (``inv_step > 0``).
 
     The value function between state nodes, and the article's single efficiency curve in the
-    ratio (a map with one torque and one speed node: the stepper's lookup is then this).
+    ratio (a map with one torque and one speed node: the stepper's lookup is then this). The
+    cell search is the map lookup's (:func:`toroidal.variator.map_lookup.locate`).
     """
-    n = len(nodes)
-    if x <= nodes[0]:
-        return values[0]
-    if x >= nodes[n - 1]:
-        return values[n - 1]
-    if inv_step > 0.0:
-        i = int((x - nodes[0]) * inv_step)
-        i = min(i, n - 2)
-        if x < nodes[i]:  # guard against rounding of the uniform index
-            i -= 1
-        elif x >= nodes[i + 1]:
-            i += 1
-    else:
-        lo, hi = 0, n - 1
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if nodes[mid] <= x:
-                lo = mid
-            else:
-                hi = mid
-        i = lo
-    w = (x - nodes[i]) / (nodes[i + 1] - nodes[i])
+    i, w = _locate(x, nodes, inv_step)
     return values[i] + w * (values[i + 1] - values[i])
+
+
+def _ratio_window(wf, w2, boost, chain):
+    """Ratios at which the clutch can pass torque (lo, hi) within the variator's range: a boost
+    needs s <= s_req (flywheel faster than the propshaft side), a recovery s >= s_req; lo > hi
+    (or NaN) when there is none."""
+    s_req = wf / (chain.tfm * w2)
+    if boost:
+        return chain.s_min, min(s_req, chain.s_max)
+    return max(s_req, chain.s_min), chain.s_max
+
+
+def _on_single_curve(chain):
+    """The article's curve: a map with one torque and one speed node."""
+    return len(chain.torque_nodes) == 1 and len(chain.log_w) == 1
 
 
 def _best_ratio(wf, w2, boost, chain):
@@ -176,21 +172,12 @@ def _best_ratio(wf, w2, boost, chain):
     maximise s nu_r(s) over [s_min, min(s_req, s_max)] (a parabola on each segment: a
     node, an end or the vertex).
     """
-    tfm = chain[4]
-    s_min = chain[6]
-    s_max = chain[7]
-    nodes = chain[9]
-    curve = chain[14] if boost else chain[13]  # one torque and one speed node: nu at each ratio node
-    s_req = wf / (tfm * w2)
-    if boost:
-        lo = s_min
-        hi = min(s_req, s_max)
-    else:
-        lo = max(s_req, s_min)
-        hi = s_max
+    nodes = chain.nodes
+    curve = chain.rev if boost else chain.fwd  # one torque and one speed node: nu at each ratio node
+    lo, hi = _ratio_window(wf, w2, boost, chain)
     if not lo <= hi:
         return math.nan
-    inv_step = chain[10]
+    inv_step = chain.inv_step
     best_s = lo
     nu = _interp(lo, nodes, curve, inv_step)
     best = lo * nu if boost else nu / lo
@@ -220,9 +207,9 @@ def _best_ratio(wf, w2, boost, chain):
 def _ratio_candidates(chain):
     """Number of ratios :func:`_ratio_candidate` offers: 1 on the article's curve, else the
     two ends of the range and the map's ratio nodes."""
-    if len(chain[11]) == 1 and len(chain[12]) == 1:
+    if _on_single_curve(chain):
         return 1
-    return len(chain[9]) + 2
+    return len(chain.nodes) + 2
 
 
 def _ratio_candidate(m, wf, w2, boost, chain):
@@ -234,17 +221,9 @@ def _ratio_candidate(m, wf, w2, boost, chain):
     ``m = 0`` is the end of the range at the lock-up ratio (the greedy rule's ratio), ``m = 1``
     the other end, ``m >= 2`` the map's ratio node ``m - 2`` if strictly inside the range.
     """
-    if len(chain[11]) == 1 and len(chain[12]) == 1:
+    if _on_single_curve(chain):
         return _best_ratio(wf, w2, boost, chain) if m == 0 else math.nan
-    s_min = chain[6]
-    s_max = chain[7]
-    s_req = wf / (chain[4] * w2)
-    if boost:
-        lo = s_min
-        hi = min(s_req, s_max)
-    else:
-        lo = max(s_req, s_min)
-        hi = s_max
+    lo, hi = _ratio_window(wf, w2, boost, chain)
     if not lo <= hi:
         return math.nan
     lock = hi if boost else lo
@@ -253,16 +232,16 @@ def _ratio_candidate(m, wf, w2, boost, chain):
     if m == 1:
         other = lo if boost else hi
         return other if other != lock else math.nan
-    s = chain[9][m - 2]
+    s = chain.nodes[m - 2]
     return s if lo < s < hi else math.nan
 
 
 def _step_best(energy, demand, w2, dt, k, chain, fractions, e_nodes, v_next, inv_de, params):
     """Best control at one state: (reward + value to go, reward, torque command, ratio command)."""
-    two_over_j = chain[0]
+    two_over_j = chain.two_over_j
     idle = _exchange(0.0, math.nan, demand, w2, dt, energy, chain)  # the spin-down loss only
     best_r = _reward(0.0, 0.0, 0.0, demand, w2, dt, k, params)
-    best = best_r + _interp(idle[3], e_nodes, v_next, inv_de)
+    best = best_r + _interp(idle.energy, e_nodes, v_next, inv_de)
     best_t = 0.0
     best_s = math.nan
     if demand != 0.0 and w2 > 0.0:
@@ -274,10 +253,10 @@ def _step_best(energy, demand, w2, dt, k, chain, fractions, e_nodes, v_next, inv
             for j in range(1, len(fractions)):
                 t_req = fractions[j] * demand
                 r = _exchange(t_req, s, demand, w2, dt, energy, chain)
-                if r[2] == _IDLE_MODE:  # no head-room or no capacity: larger shares are idle too
+                if r.mode == _IDLE_MODE:  # no head-room or no capacity: larger shares are idle too
                     break
-                stage = _reward(r[0], r[5], r[4], demand, w2, dt, k, params)
-                total = stage + _interp(r[3], e_nodes, v_next, inv_de)
+                stage = _reward(r.torque, r.delivered, r.recovered, demand, w2, dt, k, params)
+                total = stage + _interp(r.energy, e_nodes, v_next, inv_de)
                 if total > best:
                     best, best_r, best_t, best_s = total, stage, t_req, s
     return best, best_r, best_t, best_s
@@ -357,9 +336,12 @@ def _bind(backend: str, reward):
         "np": np,
         "_IDLE_MODE": stepper.IDLE,
         "_exchange": stepper.get_kernels(backend)[0],  # the simulator's compiled (cached) step
-        "_interp": leaf(_interp),
+        "_locate": leaf(map_lookup.locate),
         "_reward": leaf(reward),
     }
+    namespace["_interp"] = leaf(_rebind(_interp, namespace))
+    namespace["_on_single_curve"] = leaf(_on_single_curve)
+    namespace["_ratio_window"] = leaf(_ratio_window)
     namespace["_best_ratio"] = leaf(_rebind(_best_ratio, namespace))
     namespace["_ratio_candidates"] = leaf(_rebind(_ratio_candidates, namespace))
     namespace["_ratio_candidate"] = leaf(_rebind(_ratio_candidate, namespace))
