@@ -48,6 +48,10 @@ POLE_RULE = {
     "split_grid": tuple(np.round(np.arange(0.7, 0.96, 0.025), 4)),
     # well outside: 16 uniform angles over the circle
     "far_angular": 16,
+    # half-widths in |q| of the bands where two neighbouring rules are blended (smoothstep) so
+    # that the integrals are continuous in the state: about max_pole, about each midpoint of
+    # split_grid, about edge_max (docs/quadrature.md, "Continuity")
+    "blend_pole": 0.005, "blend_split": 0.005, "blend_far": 0.05,
 }
 #: Default order of the line-contact rule (smooth integrand in the angle variable).
 DEFAULT_LINE_ORDER = 48
@@ -219,10 +223,39 @@ class PoleRule:
     table_u: np.ndarray
     grid_piece: np.ndarray
     grid_interp: np.ndarray
+    switch_at: np.ndarray = None
+    switch_half_width: np.ndarray = None
 
     @property
     def size(self) -> int:
         return self.ray_cos.size * self.inner_t.size
+
+    def blend(self, pole):
+        r"""The rules of pole distances ``pole`` (>= 0, array) and their blending weight.
+
+        Rule ids: -1 the rays from the pole, k = 0..K-1 the near-edge rule split at
+        ``split_grid[k]``, K the rule for the pole well outside. Across each switch
+        ``switch_at[j]`` (``max_pole``, the midpoints of ``split_grid``, ``edge_max``) the
+        integrals are :math:`(1-\lambda) I_A + \lambda I_B` with the smoothstep
+        :math:`\lambda = t^2(3 - 2t)`, :math:`t = (|q| - c_j + d_j)/(2 d_j)` clipped to [0, 1],
+        over the band :math:`|\,|q| - c_j| < d_j` (``switch_half_width``): continuous and C¹
+        in the state. Outside the bands :math:`\lambda = 0` and only rule A is evaluated.
+
+        Returns
+        -------
+        rule_a, rule_b : ndarray of int
+        weight_b : ndarray
+            :math:`\lambda`. [-]
+        """
+        pole = np.asarray(pole, dtype=float)
+        lo = self.switch_at - self.switch_half_width
+        hi = self.switch_at + self.switch_half_width
+        j = np.searchsorted(hi, pole, side="right")  # first switch with pole < hi
+        inside = j < lo.size
+        jj = np.minimum(j, lo.size - 1)
+        t = np.where(inside, (pole - lo[jj]) / (2.0 * self.switch_half_width[jj]), 0.0)
+        t = np.clip(t, 0.0, 1.0)
+        return j - 1, j, t * t * (3.0 - 2.0 * t)
 
     def split_index(self, pole):
         """Index into ``split_grid`` of the near-edge rule for pole distances ``pole`` (>= 0)."""
@@ -276,8 +309,8 @@ def _piecewise_interpolation(targets):
 def pole_rule(split_radius: float, spec=None) -> PoleRule:
     """Build the :class:`PoleRule` of ``spec`` (default :data:`POLE_RULE`) for a centred rule split at ``split_radius``."""
     spec = dict(POLE_RULE if spec is None else spec)
-    if not 0.0 < spec["max_pole"] < split_radius:
-        raise ValueError("max_pole must be in (0, split_radius)")
+    if not 0.0 < spec["max_pole"] + spec["blend_pole"] < split_radius:
+        raise ValueError("max_pole + blend_pole must be in (0, split_radius): the rays need the pole inside the inner disc")
     th, wth = _quarter_turns(spec["far"], spec["near"])
     t, wt = _gauss01(spec["inner"])
     grid = np.asarray(spec["split_grid"], dtype=float)
@@ -288,8 +321,13 @@ def pole_rule(split_radius: float, spec=None) -> PoleRule:
     nf = spec["far_angular"] // 2
     phf = (np.arange(nf) + 0.5) * (np.pi / nf) - 0.5 * np.pi  # uniform on the half, offset by half a step
     table_u, first, interp = _piecewise_interpolation(u.ravel())
+    switch_at = np.concatenate([[spec["max_pole"]], 0.5 * (grid[1:] + grid[:-1]), [spec["edge_max"]]])
+    switch_half = np.concatenate([[spec["blend_pole"]], np.full(grid.size - 1, spec["blend_split"]), [spec["blend_far"]]])
+    lo, hi = switch_at - switch_half, switch_at + switch_half
+    if not (np.all(switch_half > 0.0) and np.all(hi[:-1] <= lo[1:])):
+        raise ValueError("the blending bands must be positive and disjoint")
     arrays = (np.cos(th), np.sin(th), wth, t, wt, float(spec["edge_max"]), grid, u, rho, w, np.cos(the), np.sin(the),
-              whe, np.cos(phf), np.sin(phf), np.full(nf, np.pi / nf), table_u, first, interp)
+              whe, np.cos(phf), np.sin(phf), np.full(nf, np.pi / nf), table_u, first, interp, switch_at, switch_half)
     for arr in arrays:
         if isinstance(arr, np.ndarray):
             arr.setflags(write=False)

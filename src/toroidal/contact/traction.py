@@ -342,35 +342,38 @@ class PreparedEllipse:
         pr = q.pole
         with np.errstate(divide="ignore", invalid="ignore"):
             pole = np.where(w != 0.0, s0 / (w * self.semi_axis_y[rows]), np.inf)
-        apole = np.abs(pole)
-        out = np.empty((4, rows.size))
-        inner = apole < pr.max_pole
-        edge = ~inner & (apole < pr.edge_max)
-        far = ~inner & ~edge
-        half = q.cos_angle > 0.0
+        rule_a, rule_b, lam = pr.blend(np.abs(pole))
+        out = np.zeros((4, rows.size))
+        # (1 - lam) I_A + lam I_B, with I_B evaluated only inside the blending bands (lam > 0)
+        for rules, weight, use in ((rule_a, 1.0 - lam, np.ones(rows.size, bool)), (rule_b, lam, lam > 0.0)):
+            for rule in np.unique(rules[use]):
+                sel = use & (rules == rule)
+                out[:, sel] += weight[sel] * self._numpy_rule(int(rule), rows[sel], s0[sel], w[sel], pole[sel], rho, wr)
+        return out
+
+    def _numpy_rule(self, rule, rows, s0, w, pole, rho, wr):
+        """The integrals of one of the adapted rules (id as :meth:`PoleRule.blend`) at the states."""
+        q = self.quadrature
+        pr = q.pole
         wrad = wr / q.angle_weight
-        main_angles = (q.cos_angle[half], q.sin_angle[half], q.angle_weight * q.angle_factor[half])
-        if inner.any():
-            out[:, inner] = self._numpy_pole_integrals(rows[inner], s0[inner], w[inner], rho, wrad, main_angles)
-        if edge.any():
-            r = rows[edge]
-            best = pr.split_index(apole[edge])
-            sgn = np.copysign(1.0, pole[edge])[:, None, None]
+        if rule < 0:  # rays from the pole in the inner disc, the centred rule's nodes in the ring
+            half = q.cos_angle > 0.0
+            main_angles = (q.cos_angle[half], q.sin_angle[half], q.angle_weight * q.angle_factor[half])
+            return self._numpy_pole_integrals(rows, s0, w, rho, wrad, main_angles)
+        if rule < pr.split_grid.size:  # near the edge: split rule, one-sided angles towards the pole
+            best = np.full(rows.size, rule)
+            sgn = np.copysign(1.0, pole)[:, None, None]
             nodes_rho = pr.grid_rho[best][:, None, :]
             xi = nodes_rho * pr.edge_cos[None, :, None]
             eta = nodes_rho * (sgn * pr.edge_sin[None, :, None])
             weight = pr.grid_weight[best][:, None, :] * pr.edge_weight[None, :, None]
-            tl, kk = grid_split_fields(self, r, best)
-            tl, kk = tl[:, None, :], kk[:, None, :]
-            out[:, edge] = self._numpy_nodes(r, s0[edge], w[edge], xi, eta, tl, kk, weight)
-        if far.any():
-            r = rows[far]
-            xi = rho[None, None, :] * pr.far_cos[None, :, None]
-            eta = rho[None, None, :] * pr.far_sin[None, :, None]
-            weight = wrad[None, None, :] * pr.far_weight[None, :, None]
-            out[:, far] = self._numpy_nodes(r, s0[far], w[far], xi, eta, self.stress_limit[r, None, :],
-                                            self.stiffness[r, None, :], weight)
-        return out
+            tl, kk = grid_split_fields(self, rows, best)
+            return self._numpy_nodes(rows, s0, w, xi, eta, tl[:, None, :], kk[:, None, :], weight)
+        xi = rho[None, None, :] * pr.far_cos[None, :, None]  # pole well outside: fewer angles
+        eta = rho[None, None, :] * pr.far_sin[None, :, None]
+        weight = wrad[None, None, :] * pr.far_weight[None, :, None]
+        return self._numpy_nodes(rows, s0, w, xi, eta, self.stress_limit[rows, None, :], self.stiffness[rows, None, :],
+                                 weight)
 
     def _numpy_nodes(self, rows, s0, w, xi, eta, tau_l, stiff, weight):
         """Integrals over nodes (xi, eta) of the half xi > 0 with weights summing to its area,

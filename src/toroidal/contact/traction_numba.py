@@ -350,88 +350,107 @@ def _centred_state(sq, wq, ai, bi, tlrow, krow, rho, wrad, cphi, sphi, wphi):  #
 
 
 @njit(inline="always")
-def _nearest(grid, target):  # pragma: no cover - compiled
-    best = 0
-    for g in range(1, grid.shape[0]):
-        if abs(grid[g] - target) < abs(grid[best] - target):
-            best = g
-    return best
+def _blend(apole, lo, hi, half):  # pragma: no cover - compiled
+    """Rules A = j - 1 and B = j of the pole distance and the weight of B (PoleRule.blend)."""
+    j = 0
+    n = hi.shape[0]
+    while j < n and not apole < hi[j]:
+        j += 1
+    if j == n:
+        return j - 1, j, 0.0
+    t = min(max((apole - lo[j]) / (2.0 * half[j]), 0.0), 1.0)
+    return j - 1, j, t * t * (3.0 - 2.0 * t)
 
 
-# The loop bodies below dispatch each state to its rule; the rules are separate compiled
-# functions with few arguments (a call with the ~40 arrays of the whole kernel costs more than
-# a far-class state's integral).
+# (CPython compiles a call with more than 30 arguments as f(*args), which numba cannot inline:
+# the rules' arrays travel in tuples.)
+@njit(inline="always", fastmath=True)
+def _rule_state(rule, i, sq, wq, ai, bi, pole, sgn, tl, k, grid_fields, centred, rays, edge, far, scratch,
+                esin):  # pragma: no cover - compiled
+    """The integrals of one rule (id as PoleRule.blend: -1 rays, 0..K-1 near-edge split, K far)."""
+    rho, wrad, cphi, sphi, wphi, n_outer = centred
+    if rule < 0:  # rays in the inner disc, the centred rule's nodes in the outer ring
+        rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c = rays
+        return _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw,
+                           ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
+    grho, gw, ec, es, ew, first, weights, h = edge
+    if rule < grho.shape[0]:  # the near-edge split, one-sided angles towards the pole
+        table_tl, table_ln_eta, tlg, kg, ready = grid_fields
+        if ready[i, rule] == 0:  # this geometry's fields at this split, on first use
+            _fill_split(i, rule, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
+            ready[i, rule] = 1
+        for m in range(es.shape[0]):
+            esin[m] = sgn * es[m]
+        return _centred_state(sq, wq, ai, bi, tlg[i, rule], kg[i, rule], grho[rule], gw[rule], ec, esin, ew)
+    fc, fs, fw = far
+    return _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)  # pole well outside: fewer angles
+
+
+@njit(inline="always", fastmath=True)
+def _adapted_state(q, rows, a, b, tl, k, s0, w, grid_fields, centred, rays, edge, far, blend, out, scratch,
+                   esin):  # pragma: no cover - compiled
+    """State q: its rule, or across a switch the blend (1 - lam) I_A + lam I_B (PoleRule.blend)."""
+    i = rows[q]
+    sq = s0[q]
+    wq = w[q]
+    ai = a[i]
+    bi = b[i]
+    pole = sq / (wq * bi) if wq != 0.0 else math.inf
+    sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+    blend_lo, blend_hi, blend_half = blend
+    rule_a, rule_b, lam = _blend(abs(pole), blend_lo, blend_hi, blend_half)
+    fx = 0.0
+    mn = 0.0
+    diss = 0.0
+    for side in range(2):  # rule A, then rule B inside a blending band (lam > 0)
+        if side == 1 and lam <= 0.0:
+            break
+        rule = rule_a if side == 0 else rule_b
+        wgt = 1.0 - lam if side == 0 else lam
+        f, m, d = _rule_state(rule, i, sq, wq, ai, bi, pole, sgn, tl, k, grid_fields, centred, rays, edge, far,
+                              scratch, esin)
+        fx += wgt * f
+        mn += wgt * m
+        diss += wgt * d
+    area = ai * bi
+    out[0, q] = fx * area
+    out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
+    out[2, q] = mn * area
+    out[3, q] = diss * area
+
+
+# The loops dispatch each state to its rule(s) (_adapted_state, inlined); the rules are separate
+# compiled functions with few arguments (a call with the ~40 arrays of the whole kernel costs
+# more than a far-class state's integral).
 @njit(cache=True, fastmath=True)
 def _adapted_serial(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
-                    wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec, es,
-                    ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
-    table_tl, table_ln_eta, tlg, kg, ready = grid_fields
+                    wi, split, blend_lo, blend_hi, blend_half, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, grho, gw, ec,
+                    es, ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
+    centred = (rho, wrad, cphi, sphi, wphi, n_outer)
+    rays = (rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c)
+    edge = (grho, gw, ec, es, ew, first, weights, h)
+    far = (fc, fs, fw)
+    blend = (blend_lo, blend_hi, blend_half)
     scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
     esin = np.empty(es.shape[0])
     for q in range(rows.shape[0]):
-        i = rows[q]
-        sq = s0[q]
-        wq = w[q]
-        ai = a[i]
-        bi = b[i]
-        pole = sq / (wq * bi) if wq != 0.0 else math.inf
-        apole = abs(pole)
-        sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
-        if apole < max_pole:  # rays in the inner disc, the centred rule's nodes in the outer ring
-            fx, mn, diss = _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc,
-                                       rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
-        elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
-            best = _nearest(grid, min(apole, grid[grid.shape[0] - 1]))
-            if ready[i, best] == 0:  # this geometry's fields at this split, on first use
-                _fill_split(i, best, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
-                ready[i, best] = 1
-            for m in range(es.shape[0]):
-                esin[m] = sgn * es[m]
-            fx, mn, diss = _centred_state(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], ec, esin, ew)
-        else:  # pole well outside: fewer angles
-            fx, mn, diss = _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)
-        area = ai * bi
-        out[0, q] = fx * area
-        out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
-        out[2, q] = mn * area
-        out[3, q] = diss * area
+        _adapted_state(q, rows, a, b, tl, k, s0, w, grid_fields, centred, rays, edge, far, blend, out, scratch, esin)
 
 
 @njit(cache=True, fastmath=True, parallel=True)
 def _adapted_parallel(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
-                      wi, split, max_pole, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, edge_max, grid, grho, gw, ec,
-                      es, ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
+                      wi, split, blend_lo, blend_hi, blend_half, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, grho, gw,
+                      ec, es, ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
     # two threads may fill the same (geometry, split) at once: they write the same values
-    table_tl, table_ln_eta, tlg, kg, ready = grid_fields
+    centred = (rho, wrad, cphi, sphi, wphi, n_outer)
+    rays = (rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c)
+    edge = (grho, gw, ec, es, ew, first, weights, h)
+    far = (fc, fs, fw)
+    blend = (blend_lo, blend_hi, blend_half)
     for q in prange(rows.shape[0]):
         scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
         esin = np.empty(es.shape[0])
-        i = rows[q]
-        sq = s0[q]
-        wq = w[q]
-        ai = a[i]
-        bi = b[i]
-        pole = sq / (wq * bi) if wq != 0.0 else math.inf
-        apole = abs(pole)
-        sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
-        if apole < max_pole:  # rays in the inner disc, the centred rule's nodes in the outer ring
-            fx, mn, diss = _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc,
-                                       rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
-        elif apole < edge_max:  # the split nearest the pole, one-sided angles towards it
-            best = _nearest(grid, min(apole, grid[grid.shape[0] - 1]))
-            if ready[i, best] == 0:  # this geometry's fields at this split, on first use
-                _fill_split(i, best, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
-                ready[i, best] = 1
-            for m in range(es.shape[0]):
-                esin[m] = sgn * es[m]
-            fx, mn, diss = _centred_state(sq, wq, ai, bi, tlg[i, best], kg[i, best], grho[best], gw[best], ec, esin, ew)
-        else:  # pole well outside: fewer angles
-            fx, mn, diss = _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)
-        area = ai * bi
-        out[0, q] = fx * area
-        out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
-        out[2, q] = mn * area
-        out[3, q] = diss * area
+        _adapted_state(q, rows, a, b, tl, k, s0, w, grid_fields, centred, rays, edge, far, blend, out, scratch, esin)
 
 
 def _rule_arguments(quadrature):
@@ -445,8 +464,9 @@ def _rule_arguments(quadrature):
             np.ascontiguousarray(quadrature.cos_angle[half]), np.ascontiguousarray(quadrature.sin_angle[half]),
             np.ascontiguousarray(2.0 * quadrature.angle_weight * quadrature.angle_factor[half]), quadrature.n_radial // 2,
             np.asarray(pr.ray_cos), np.asarray(pr.ray_sin), np.asarray(pr.ray_weight), np.asarray(pr.inner_t),
-            np.asarray(pr.inner_w), float(quadrature.split_radius), float(pr.max_pole))
-    edge = (float(pr.edge_max), np.asarray(pr.split_grid), np.ascontiguousarray(pr.grid_rho),
+            np.asarray(pr.inner_w), float(quadrature.split_radius), pr.switch_at - pr.switch_half_width,
+            pr.switch_at + pr.switch_half_width, np.asarray(pr.switch_half_width))
+    edge = (np.ascontiguousarray(pr.grid_rho),
             np.ascontiguousarray(pr.grid_weight), np.asarray(pr.edge_cos), np.asarray(pr.edge_sin),
             2.0 * np.asarray(pr.edge_weight), np.asarray(pr.far_cos), np.asarray(pr.far_sin),
             2.0 * np.asarray(pr.far_weight), np.asarray(pr.grid_piece, dtype=np.int64), np.ascontiguousarray(pr.grid_interp))
