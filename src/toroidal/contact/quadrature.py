@@ -44,14 +44,15 @@ DEFAULT_DISC_ORDER = (48, 32, 0.8, "uniform", "pole")
 POLE_RULE = {
     "far": 12, "near": 6, "inner": 6, "max_pole": 0.7,
     # near the edge: 40 radial nodes split at the grid radius nearest the pole, 8 + 4 angles
-    "edge_max": 1.25, "edge_radial": 40, "edge_near": 8, "edge_far": 4,
+    "edge_max": 1.45, "edge_radial": 40, "edge_near": 8, "edge_far": 4,
     "split_grid": tuple(np.round(np.arange(0.7, 0.96, 0.025), 4)),
     # well outside: 16 uniform angles over the circle
     "far_angular": 16,
     # half-widths in |q| of the bands where two neighbouring rules are blended (smoothstep) so
     # that the integrals are continuous in the state: about max_pole, about each midpoint of
-    # split_grid, about edge_max (docs/quadrature.md, "Continuity")
-    "blend_pole": 0.005, "blend_split": 0.005, "blend_far": 0.05,
+    # split_grid, about edge_max; each band lies where both its rules meet the accuracy target
+    # (the far rule only from |q| ~ 1.4: docs/quadrature.md, "Continuity")
+    "blend_pole": 0.01, "blend_split": 0.0025, "blend_far": 0.05,
 }
 #: Default order of the line-contact rule (smooth integrand in the angle variable).
 DEFAULT_LINE_ORDER = 48
