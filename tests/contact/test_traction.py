@@ -289,3 +289,133 @@ def test_pole_rule_is_right_at_extreme_pressures():
     # exact ones: agreement far below the rule's own error (1e-4 of capacity)
     np.testing.assert_allclose(got.force_x, want.force_x, rtol=0, atol=1e-9 * scale.max())
     np.testing.assert_allclose(got.spin_moment, want.spin_moment, rtol=0, atol=1e-9 * (scale * b).max())
+
+
+# --------------------------------------------------------------------------- continuity in the state
+#: Contact geometries of the continuity sweeps (a, b, p_max, h, spin speed): SI units.
+SWEEP_GEOMETRIES = (np.array([1.2e-3, 0.9e-3, 1.6e-3]), np.array([3.4e-3, 3.6e-3, 1.8e-3]),
+                    np.array([2.3e9, 2.9e9, 3.3e9]), np.array([0.33e-6, 0.27e-6, 0.23e-6]),
+                    np.array([37.0, 120.0, 250.0]))
+
+
+def _pole_sweep(quadrature, spin_sign=1.0, step=1e-4):
+    """Integrals of the sweep |q| = 0.6 .. 1.55 (q = s0/(w b), s0 varied at fixed w) over every
+    switch of the adapted rule, with their capacity scales: arrays of shape (geometry, sample)."""
+    from toroidal.contact.reference import moment_capacity, traction_capacity
+    from toroidal.contact.traction import prepare_ellipse
+
+    a, b, p, h, w = SWEEP_GEOMETRIES
+    q = np.arange(0.6, 1.55, step)
+    prepared = prepare_ellipse(a, b, p, h, TABLE1_FLUID, quadrature, backend="numba")
+    s0 = q * (w * b)[:, None]
+    res = prepared.integrals(s0, spin_sign * w[:, None], np.arange(a.size)[:, None])
+    shape = s0.shape
+    scales = (traction_capacity(a, b, p, TABLE1_FLUID)[:, None], moment_capacity(a, b, p, TABLE1_FLUID)[:, None],
+              traction_capacity(a, b, p, TABLE1_FLUID)[:, None] * np.abs(s0).max(axis=1, keepdims=True))
+    return [v.reshape(shape) for v in (res.force_x, res.spin_moment, res.dissipation)], scales
+
+
+def _largest_second_difference(quadrature, **kw):
+    values, scales = _pole_sweep(quadrature, **kw)
+    return max(float(np.max(np.abs(np.diff(v, 2, axis=1)) / s)) for v, s in zip(values, scales, strict=True))
+
+
+def test_adapted_rule_is_continuous_across_its_switches():
+    # Regression: the rule switched per state (pole rays / near-edge split nearest the pole /
+    # far) and the integrals jumped by the rules' error difference (up to ~1e-4 of capacity)
+    # at |q| = 0.7, at each midpoint of the split grid and at the far switch; a creep root on
+    # a jump failed the solver's power balance. Neighbouring rules are now blended
+    # (smoothstep) across each switch. On samples 1e-4 apart in |q| a smooth integral has
+    # second differences ~ F'' dq^2 (measured median 3e-9 of capacity); the blend adds at
+    # most 6 J / (2 d)^2 dq^2 for a jump J <= 2e-4 over a band of half-width d >= 0.0025:
+    # 5e-7 (measured max 3.8e-7). A jump shows up at full size (measured 1.4e-5 to 3e-5).
+    from dataclasses import replace
+
+    from toroidal.contact.quadrature import DEFAULT_DISC_ORDER, POLE_RULE, pole_rule
+
+    q = disc_quadrature(*DEFAULT_DISC_ORDER)
+    assert _largest_second_difference(q) < 1e-6
+    # the same rules switched without bands (as before): the check sees the jumps
+    sharp = replace(q, pole=pole_rule(q.split_radius, {**POLE_RULE, "blend_pole": 1e-9, "blend_split": 1e-9,
+                                                       "blend_far": 1e-9}))
+    assert _largest_second_difference(sharp) > 1e-5
+
+
+def test_blended_rule_keeps_the_mirror_symmetry_in_spin():
+    # w -> -w mirrors the pole (q -> -q, the same |q| and blend weight, copysign of the rule's
+    # angles): mu even and chi odd in the spin to rounding, through every band
+    from toroidal.contact.quadrature import DEFAULT_DISC_ORDER
+
+    q = disc_quadrature(*DEFAULT_DISC_ORDER)
+    (fp, mp, dp), scales = _pole_sweep(q, step=5e-4)
+    (fm, mm, dm), _ = _pole_sweep(q, spin_sign=-1.0, step=5e-4)
+    npt.assert_allclose(fm, fp, rtol=0, atol=1e-12 * scales[0].max())
+    npt.assert_allclose(mm, -mp, rtol=0, atol=1e-12 * scales[1].max())
+    npt.assert_allclose(dm, dp, rtol=1e-12)
+
+
+def test_compiled_and_numpy_kernels_agree_inside_the_blending_bands():
+    from toroidal.contact.quadrature import DEFAULT_DISC_ORDER
+
+    q = disc_quadrature(*DEFAULT_DISC_ORDER)
+    pr = q.pole
+    # three samples across each band and one each side, both signs of the pole
+    offsets = np.array([-1.2, -0.6, 0.0, 0.5, 1.2])
+    pole = np.concatenate([c + offsets * d for c, d in zip(pr.switch_at, pr.switch_half_width, strict=True)])
+    pole = np.concatenate([pole, -pole])
+    rng = np.random.default_rng(3)
+    n = pole.size
+    a, b = rng.uniform(0.5e-3, 2e-3, n), rng.uniform(0.5e-3, 4e-3, n)
+    p, h, w = rng.uniform(0.5e9, 3.5e9, n), rng.uniform(0.1e-6, 0.5e-6, n), rng.uniform(20.0, 300.0, n)
+    args = (a, b, p, h, pole * w * b, w)
+    got = ellipse_integrals(*args, TABLE1_FLUID, q, backend="numba")
+    want = ellipse_integrals(*args, TABLE1_FLUID, q, backend="numpy")
+    scale = TABLE1_FLUID.limiting_shear_stress(p) * np.pi * a * b
+    # the same rules and weights (summation order and the polynomial expm1 differ): rounding
+    np.testing.assert_allclose(got.force_x, want.force_x, rtol=0, atol=1e-12 * scale.max())
+    np.testing.assert_allclose(got.spin_moment, want.spin_moment, rtol=0, atol=1e-12 * (scale * b).max())
+    np.testing.assert_allclose(got.dissipation, want.dissipation, rtol=1e-11)
+
+
+# The operating point of the report that found the jumps: SHTV, reverse flow, the input
+# contact's pole at |q| ~ 0.70 (the pole / near-edge switch).
+SHTV_CASE = {"ratio": 1.5376799865493531, "torque_nm": 52.23402410237761, "load_n": 3468.636793850347,
+             "speed_rpm": 1273.4925075381273}
+
+
+def test_operating_point_on_a_former_rule_switch_solves():
+    # Regression: the creep root sat on the jump of the integrals at |q| = 0.7, so the point
+    # was flagged power_balance (error 2.3e-4). Continuous integrals: the ordinary power
+    # balance of a solved point (rounding, ~1e-15).
+    import math
+
+    from toroidal.variator.clamping import input_contact_radius, load_paths
+    from toroidal.variator.performance import solve_operating_point
+    from toroidal.variator.presets import get_variator
+
+    v = get_variator("shtv")
+    c = SHTV_CASE
+    t = c["torque_nm"] / (load_paths(v) * c["load_n"] * input_contact_radius(v, c["ratio"], True))
+    op = solve_operating_point(v, c["ratio"], t, normal_load=c["load_n"], input_speed=c["speed_rpm"] * math.pi / 30,
+                               reverse=True)
+    assert str(op.status) == "ok"
+    assert abs(float(op.power_balance_error)) < 1e-10
+
+
+def test_output_creep_is_continuous_in_the_input_creep_across_a_former_switch():
+    # Regression: in from-creep mode the output creep jumped by ~3e-7 at creep_in ~ 0.0053
+    # (the same switch). On samples 5e-8 apart its slope lies in [1.26, 2.30] outside the
+    # blending band and dips to ~1.2 inside; a jump of 3e-7 would be a slope of ~6.
+    import math
+
+    from toroidal.variator.performance import operating_point_from_input_creep
+    from toroidal.variator.presets import get_variator
+
+    c = SHTV_CASE
+    step = 5e-8
+    creep = np.arange(0.00522, 0.00536, step)
+    op = operating_point_from_input_creep(get_variator("shtv"), c["ratio"], creep, normal_load=c["load_n"],
+                                          input_speed=c["speed_rpm"] * math.pi / 30, reverse=True)
+    slope = np.diff(np.asarray(op.creep_out)) / step
+    assert np.all(np.asarray(op.status) == "ok")
+    assert 0.5 < slope.min() and slope.max() < 3.0
