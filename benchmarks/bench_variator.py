@@ -87,15 +87,23 @@ def _spin(stop):  # the competing CPU-bound process
 
 
 def adapted_nodes(q, batch):
-    """Mean number of nodes the adapted rule evaluates per contact state of ``batch``."""
+    """Mean number of nodes the adapted rule evaluates per contact state of ``batch`` (both
+    rules inside a blending band), and the shares of states by their first rule."""
     pr = q.pole
     with np.errstate(divide="ignore"):
         pole = np.abs(batch[4] / (batch[5] * batch[1]))
     inner = (q.n_angular // 2) * (q.n_radial // 2) + pr.ray_cos.size * pr.inner_t.size
     edge = pr.grid_rho.shape[1] * pr.edge_cos.size
     far = q.n_radial * pr.far_cos.size
-    counts = np.where(pole < pr.max_pole, inner, np.where(pole < pr.edge_max, edge, far))
-    return float(counts.mean()), {"inner": float(np.mean(pole < pr.max_pole)), "edge": float(np.mean((pole >= pr.max_pole) & (pole < pr.edge_max)))}
+    rule_a, rule_b, lam = pr.blend(pole)
+    k = pr.split_grid.size
+
+    def nodes(rule):
+        return np.where(rule < 0, inner, np.where(rule < k, edge, far))
+
+    counts = nodes(rule_a) + np.where(lam > 0.0, nodes(rule_b), 0)
+    return float(counts.mean()), {"inner": float(np.mean(rule_a < 0)), "edge": float(np.mean((rule_a >= 0) & (rule_a < k))),
+                                  "blended": float(np.mean(lam > 0.0))}
 
 
 def kernel_section(args):
@@ -145,7 +153,7 @@ def kernel_section(args):
     }
     rates = {}
     print(f"default rule {DEFAULT_DISC_ORDER}: {nodes:.0f} nodes evaluated per state on average "
-          f"({share['inner']:.0%} pole inside, {share['edge']:.0%} near the edge, the rest outside)")
+          f"({share['inner']:.0%} pole inside, {share['edge']:.0%} near the edge, the rest outside; {share['blended']:.0%} in a blending band)")
     for label, (fn, nn) in timings.items():
         dt = median_time(fn, args.repeat)
         rates[label] = n / dt

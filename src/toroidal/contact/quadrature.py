@@ -40,7 +40,8 @@ __all__ = [
 DEFAULT_DISC_ORDER = (48, 32, 0.8, "uniform", "pole")
 #: The default spin-pole adapted rule (:class:`PoleRule`, docs/quadrature.md): rays from the pole
 #: (``far`` + ``near`` angles, ``inner`` points along each) where |q| < ``max_pole``; the split
-#: nearest the pole with a one-sided angular rule where |q| < ``edge_max``; fewer angles beyond.
+#: nearest the pole with a one-sided angular rule where |q| < ``edge_max``; fewer angles beyond;
+#: neighbouring rules blended across each switch (``blend_*``, half-widths of the bands in |q|).
 POLE_RULE = {
     "far": 12, "near": 6, "inner": 6, "max_pole": 0.7,
     # near the edge: 40 radial nodes split at the grid radius nearest the pole, 8 + 4 angles
@@ -169,6 +170,10 @@ class PoleRule:
     * :math:`|q| \ge` ``edge_max`` (pole well outside): the centred rule with
       ``far_angular`` uniform angles over the circle (the integrand is smooth).
 
+    Across each switch (``switch_at``: ``max_pole``, the midpoints of ``split_grid``,
+    ``edge_max``) the two neighbouring rules are blended over a narrow band (:meth:`blend`),
+    so that the integrals are continuous functions of the state (docs/quadrature.md, "Continuity").
+
     All radial nodes are fixed, so the fields are evaluated once per contact geometry,
     except on the rays of the first case, where the kernel takes them from per-geometry
     polynomial fits in :math:`u` (:func:`toroidal.contact.traction.prepare_ellipse`).
@@ -196,6 +201,8 @@ class PoleRule:
         Pressure factors at which :func:`~toroidal.contact.traction.prepare_ellipse`
         evaluates the fields exactly: 12 Chebyshev points on each of [0, 0.1], [0.1, 0.3],
         [0.3, 0.6], [0.6, 1]. [-]
+    switch_at, switch_half_width : ndarray, shape (K + 1,)
+        Centres and half-widths in :math:`|q|` of the blending bands. [-]
     grid_piece, grid_interp : ndarray, shapes (K * edge_radial,) and (K * edge_radial, 12)
         Piecewise Lagrange interpolation from ``table_u`` to ``grid_u`` (flattened): the
         first table point of each node's piece, and the interpolation weights of the piece's
