@@ -362,79 +362,55 @@ def _blend(apole, lo, hi, half):  # pragma: no cover - compiled
     return j - 1, j, t * t * (3.0 - 2.0 * t)
 
 
-# (CPython compiles a call with more than 30 arguments as f(*args), which numba cannot inline:
-# the rules' arrays travel in tuples.)
-@njit(inline="always", fastmath=True)
-def _rule_state(rule, i, sq, wq, ai, bi, pole, sgn, tl, k, grid_fields, centred, rays, edge, far, scratch,
-                esin):  # pragma: no cover - compiled
-    """The integrals of one rule (id as PoleRule.blend: -1 rays, 0..K-1 near-edge split, K far)."""
-    rho, wrad, cphi, sphi, wphi, n_outer = centred
-    if rule < 0:  # rays in the inner disc, the centred rule's nodes in the outer ring
-        rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c = rays
-        return _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw,
-                           ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
-    grho, gw, ec, es, ew, first, weights, h = edge
-    if rule < grho.shape[0]:  # the near-edge split, one-sided angles towards the pole
-        table_tl, table_ln_eta, tlg, kg, ready = grid_fields
-        if ready[i, rule] == 0:  # this geometry's fields at this split, on first use
-            _fill_split(i, rule, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
-            ready[i, rule] = 1
-        for m in range(es.shape[0]):
-            esin[m] = sgn * es[m]
-        return _centred_state(sq, wq, ai, bi, tlg[i, rule], kg[i, rule], grho[rule], gw[rule], ec, esin, ew)
-    fc, fs, fw = far
-    return _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)  # pole well outside: fewer angles
-
-
-@njit(inline="always", fastmath=True)
-def _adapted_state(q, rows, a, b, tl, k, s0, w, grid_fields, centred, rays, edge, far, blend, out, scratch,
-                   esin):  # pragma: no cover - compiled
-    """State q: its rule, or across a switch the blend (1 - lam) I_A + lam I_B (PoleRule.blend)."""
-    i = rows[q]
-    sq = s0[q]
-    wq = w[q]
-    ai = a[i]
-    bi = b[i]
-    pole = sq / (wq * bi) if wq != 0.0 else math.inf
-    sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
-    blend_lo, blend_hi, blend_half = blend
-    rule_a, rule_b, lam = _blend(abs(pole), blend_lo, blend_hi, blend_half)
-    fx = 0.0
-    mn = 0.0
-    diss = 0.0
-    for side in range(2):  # rule A, then rule B inside a blending band (lam > 0)
-        if side == 1 and lam <= 0.0:
-            break
-        rule = rule_a if side == 0 else rule_b
-        wgt = 1.0 - lam if side == 0 else lam
-        f, m, d = _rule_state(rule, i, sq, wq, ai, bi, pole, sgn, tl, k, grid_fields, centred, rays, edge, far,
-                              scratch, esin)
-        fx += wgt * f
-        mn += wgt * m
-        diss += wgt * d
-    area = ai * bi
-    out[0, q] = fx * area
-    out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
-    out[2, q] = mn * area
-    out[3, q] = diss * area
-
-
-# The loops dispatch each state to its rule(s) (_adapted_state, inlined); the rules are separate
+# The loop bodies below (the same text in both: keep them identical) dispatch each state to its
+# rule, or inside a blending band to its two rules (PoleRule.blend); the rules are separate
 # compiled functions with few arguments (a call with the ~40 arrays of the whole kernel costs
-# more than a far-class state's integral).
+# more than a far-class state's integral, and a shared inlined body with the arrays in tuples
+# measured 25 % slower).
 @njit(cache=True, fastmath=True)
 def _adapted_serial(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn, rw, ti,
                     wi, split, blend_lo, blend_hi, blend_half, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, grho, gw, ec,
                     es, ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
-    centred = (rho, wrad, cphi, sphi, wphi, n_outer)
-    rays = (rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c)
-    edge = (grho, gw, ec, es, ew, first, weights, h)
-    far = (fc, fs, fw)
-    blend = (blend_lo, blend_hi, blend_half)
+    table_tl, table_ln_eta, tlg, kg, ready = grid_fields
     scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
     esin = np.empty(es.shape[0])
     for q in range(rows.shape[0]):
-        _adapted_state(q, rows, a, b, tl, k, s0, w, grid_fields, centred, rays, edge, far, blend, out, scratch, esin)
+        i = rows[q]
+        sq = s0[q]
+        wq = w[q]
+        ai = a[i]
+        bi = b[i]
+        pole = sq / (wq * bi) if wq != 0.0 else math.inf
+        sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+        rule_a, rule_b, lam = _blend(abs(pole), blend_lo, blend_hi, blend_half)
+        fx = 0.0
+        mn = 0.0
+        diss = 0.0
+        for side in range(2):  # rule A, then rule B inside a blending band (lam > 0): (1 - lam) I_A + lam I_B
+            if side == 1 and lam <= 0.0:
+                break
+            rule = rule_a if side == 0 else rule_b
+            wgt = 1.0 - lam if side == 0 else lam
+            if rule < 0:  # rays in the inner disc, the centred rule's nodes in the outer ring
+                f, m, d = _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn,
+                                      rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
+            elif rule < grho.shape[0]:  # the near-edge split, one-sided angles towards the pole
+                if ready[i, rule] == 0:  # this geometry's fields at this split, on first use
+                    _fill_split(i, rule, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
+                    ready[i, rule] = 1
+                for mm in range(es.shape[0]):
+                    esin[mm] = sgn * es[mm]
+                f, m, d = _centred_state(sq, wq, ai, bi, tlg[i, rule], kg[i, rule], grho[rule], gw[rule], ec, esin, ew)
+            else:  # pole well outside: fewer angles
+                f, m, d = _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)
+            fx += wgt * f
+            mn += wgt * m
+            diss += wgt * d
+        area = ai * bi
+        out[0, q] = fx * area
+        out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
+        out[2, q] = mn * area
+        out[3, q] = diss * area
 
 
 @njit(cache=True, fastmath=True, parallel=True)
@@ -442,15 +418,46 @@ def _adapted_parallel(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sp
                       wi, split, blend_lo, blend_hi, blend_half, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, grho, gw,
                       ec, es, ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
     # two threads may fill the same (geometry, split) at once: they write the same values
-    centred = (rho, wrad, cphi, sphi, wphi, n_outer)
-    rays = (rc, rsn, rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c)
-    edge = (grho, gw, ec, es, ew, first, weights, h)
-    far = (fc, fs, fw)
-    blend = (blend_lo, blend_hi, blend_half)
+    table_tl, table_ln_eta, tlg, kg, ready = grid_fields
     for q in prange(rows.shape[0]):
         scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
         esin = np.empty(es.shape[0])
-        _adapted_state(q, rows, a, b, tl, k, s0, w, grid_fields, centred, rays, edge, far, blend, out, scratch, esin)
+        i = rows[q]
+        sq = s0[q]
+        wq = w[q]
+        ai = a[i]
+        bi = b[i]
+        pole = sq / (wq * bi) if wq != 0.0 else math.inf
+        sgn = math.copysign(1.0, pole)  # -0.0 too: w -> -w at s0 = 0 mirrors the rule exactly
+        rule_a, rule_b, lam = _blend(abs(pole), blend_lo, blend_hi, blend_half)
+        fx = 0.0
+        mn = 0.0
+        diss = 0.0
+        for side in range(2):  # rule A, then rule B inside a blending band (lam > 0): (1 - lam) I_A + lam I_B
+            if side == 1 and lam <= 0.0:
+                break
+            rule = rule_a if side == 0 else rule_b
+            wgt = 1.0 - lam if side == 0 else lam
+            if rule < 0:  # rays in the inner disc, the centred rule's nodes in the outer ring
+                f, m, d = _pole_state(sq, wq, ai, bi, pole, sgn, tl[i], k[i], rho, wrad, cphi, sphi, wphi, n_outer, rc, rsn,
+                                      rw, ti, wi, split, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, i, scratch)
+            elif rule < grho.shape[0]:  # the near-edge split, one-sided angles towards the pole
+                if ready[i, rule] == 0:  # this geometry's fields at this split, on first use
+                    _fill_split(i, rule, grho.shape[1], table_tl, table_ln_eta, h, first, weights, tlg, kg)
+                    ready[i, rule] = 1
+                for mm in range(es.shape[0]):
+                    esin[mm] = sgn * es[mm]
+                f, m, d = _centred_state(sq, wq, ai, bi, tlg[i, rule], kg[i, rule], grho[rule], gw[rule], ec, esin, ew)
+            else:  # pole well outside: fewer angles
+                f, m, d = _centred_state(sq, wq, ai, bi, tl[i], k[i], rho, wrad, fc, fs, fw)
+            fx += wgt * f
+            mn += wgt * m
+            diss += wgt * d
+        area = ai * bi
+        out[0, q] = fx * area
+        out[1, q] = 0.0  # odd in x: zero by the mirror symmetry of the half-domain rules
+        out[2, q] = mn * area
+        out[3, q] = diss * area
 
 
 def _rule_arguments(quadrature):
