@@ -40,14 +40,20 @@ __all__ = [
 DEFAULT_DISC_ORDER = (48, 32, 0.8, "uniform", "pole")
 #: The default spin-pole adapted rule (:class:`PoleRule`, docs/quadrature.md): rays from the pole
 #: (``far`` + ``near`` angles, ``inner`` points along each) where |q| < ``max_pole``; the split
-#: nearest the pole with a one-sided angular rule where |q| < ``edge_max``; fewer angles beyond.
+#: nearest the pole with a one-sided angular rule where |q| < ``edge_max``; fewer angles beyond;
+#: neighbouring rules blended across each switch (``blend_*``, half-widths of the bands in |q|).
 POLE_RULE = {
     "far": 12, "near": 6, "inner": 6, "max_pole": 0.7,
     # near the edge: 40 radial nodes split at the grid radius nearest the pole, 8 + 4 angles
-    "edge_max": 1.25, "edge_radial": 40, "edge_near": 8, "edge_far": 4,
+    "edge_max": 1.45, "edge_radial": 40, "edge_near": 8, "edge_far": 4,
     "split_grid": tuple(np.round(np.arange(0.7, 0.96, 0.025), 4)),
     # well outside: 16 uniform angles over the circle
     "far_angular": 16,
+    # half-widths in |q| of the bands where two neighbouring rules are blended (smoothstep) so
+    # that the integrals are continuous in the state: about max_pole, about each midpoint of
+    # split_grid, about edge_max; each band lies where both its rules meet the accuracy target
+    # (the far rule only from |q| ~ 1.4: docs/quadrature.md, "Continuity")
+    "blend_pole": 0.01, "blend_split": 0.0025, "blend_far": 0.05,
 }
 #: Default order of the line-contact rule (smooth integrand in the angle variable).
 DEFAULT_LINE_ORDER = 48
@@ -164,6 +170,10 @@ class PoleRule:
     * :math:`|q| \ge` ``edge_max`` (pole well outside): the centred rule with
       ``far_angular`` uniform angles over the circle (the integrand is smooth).
 
+    Across each switch (``switch_at``: ``max_pole``, the midpoints of ``split_grid``,
+    ``edge_max``) the two neighbouring rules are blended over a narrow band (:meth:`blend`),
+    so that the integrals are continuous functions of the state (docs/quadrature.md, "Continuity").
+
     All radial nodes are fixed, so the fields are evaluated once per contact geometry,
     except on the rays of the first case, where the kernel takes them from per-geometry
     polynomial fits in :math:`u` (:func:`toroidal.contact.traction.prepare_ellipse`).
@@ -191,6 +201,8 @@ class PoleRule:
         Pressure factors at which :func:`~toroidal.contact.traction.prepare_ellipse`
         evaluates the fields exactly: 12 Chebyshev points on each of [0, 0.1], [0.1, 0.3],
         [0.3, 0.6], [0.6, 1]. [-]
+    switch_at, switch_half_width : ndarray, shape (K + 1,)
+        Centres and half-widths in :math:`|q|` of the blending bands. [-]
     grid_piece, grid_interp : ndarray, shapes (K * edge_radial,) and (K * edge_radial, 12)
         Piecewise Lagrange interpolation from ``table_u`` to ``grid_u`` (flattened): the
         first table point of each node's piece, and the interpolation weights of the piece's
@@ -219,10 +231,39 @@ class PoleRule:
     table_u: np.ndarray
     grid_piece: np.ndarray
     grid_interp: np.ndarray
+    switch_at: np.ndarray = None
+    switch_half_width: np.ndarray = None
 
     @property
     def size(self) -> int:
         return self.ray_cos.size * self.inner_t.size
+
+    def blend(self, pole):
+        r"""The rules of pole distances ``pole`` (>= 0, array) and their blending weight.
+
+        Rule ids: -1 the rays from the pole, k = 0..K-1 the near-edge rule split at
+        ``split_grid[k]``, K the rule for the pole well outside. Across each switch
+        ``switch_at[j]`` (``max_pole``, the midpoints of ``split_grid``, ``edge_max``) the
+        integrals are :math:`(1-\lambda) I_A + \lambda I_B` with the smoothstep
+        :math:`\lambda = t^2(3 - 2t)`, :math:`t = (|q| - c_j + d_j)/(2 d_j)` clipped to [0, 1],
+        over the band :math:`|\,|q| - c_j| < d_j` (``switch_half_width``): continuous and C¹
+        in the state. Outside the bands :math:`\lambda = 0` and only rule A is evaluated.
+
+        Returns
+        -------
+        rule_a, rule_b : ndarray of int
+        weight_b : ndarray
+            :math:`\lambda`. [-]
+        """
+        pole = np.asarray(pole, dtype=float)
+        lo = self.switch_at - self.switch_half_width
+        hi = self.switch_at + self.switch_half_width
+        j = np.searchsorted(hi, pole, side="right")  # first switch with pole < hi
+        inside = j < lo.size
+        jj = np.minimum(j, lo.size - 1)
+        t = np.where(inside, (pole - lo[jj]) / (2.0 * self.switch_half_width[jj]), 0.0)
+        t = np.clip(t, 0.0, 1.0)
+        return j - 1, j, t * t * (3.0 - 2.0 * t)
 
     def split_index(self, pole):
         """Index into ``split_grid`` of the near-edge rule for pole distances ``pole`` (>= 0)."""
@@ -276,8 +317,8 @@ def _piecewise_interpolation(targets):
 def pole_rule(split_radius: float, spec=None) -> PoleRule:
     """Build the :class:`PoleRule` of ``spec`` (default :data:`POLE_RULE`) for a centred rule split at ``split_radius``."""
     spec = dict(POLE_RULE if spec is None else spec)
-    if not 0.0 < spec["max_pole"] < split_radius:
-        raise ValueError("max_pole must be in (0, split_radius)")
+    if not 0.0 < spec["max_pole"] + spec["blend_pole"] < split_radius:
+        raise ValueError("max_pole + blend_pole must be in (0, split_radius): the rays need the pole inside the inner disc")
     th, wth = _quarter_turns(spec["far"], spec["near"])
     t, wt = _gauss01(spec["inner"])
     grid = np.asarray(spec["split_grid"], dtype=float)
@@ -288,8 +329,13 @@ def pole_rule(split_radius: float, spec=None) -> PoleRule:
     nf = spec["far_angular"] // 2
     phf = (np.arange(nf) + 0.5) * (np.pi / nf) - 0.5 * np.pi  # uniform on the half, offset by half a step
     table_u, first, interp = _piecewise_interpolation(u.ravel())
+    switch_at = np.concatenate([[spec["max_pole"]], 0.5 * (grid[1:] + grid[:-1]), [spec["edge_max"]]])
+    switch_half = np.concatenate([[spec["blend_pole"]], np.full(grid.size - 1, spec["blend_split"]), [spec["blend_far"]]])
+    lo, hi = switch_at - switch_half, switch_at + switch_half
+    if not (np.all(switch_half > 0.0) and np.all(hi[:-1] <= lo[1:])):
+        raise ValueError("the blending bands must be positive and disjoint")
     arrays = (np.cos(th), np.sin(th), wth, t, wt, float(spec["edge_max"]), grid, u, rho, w, np.cos(the), np.sin(the),
-              whe, np.cos(phf), np.sin(phf), np.full(nf, np.pi / nf), table_u, first, interp)
+              whe, np.cos(phf), np.sin(phf), np.full(nf, np.pi / nf), table_u, first, interp, switch_at, switch_half)
     for arr in arrays:
         if isinstance(arr, np.ndarray):
             arr.setflags(write=False)
