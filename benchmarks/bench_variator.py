@@ -106,6 +106,34 @@ def adapted_nodes(q, batch):
                                   "blended": float(np.mean(lam > 0.0))}
 
 
+def _serial_rate(conn, repeat):  # one process of the 2-process measurement (spawned)
+    q = disc_quadrature(*DEFAULT_DISC_ORDER)
+    batch = _batch(10_000, seed=1)
+    prepared = prepare_ellipse(*batch[:4], TABLE1_FLUID, q, backend="numba")
+    prepared.integrals(batch[4], batch[5])  # load from the numba cache
+    conn.send("ready")
+    conn.recv()  # start together
+    conn.send(batch[0].size / median_time(lambda: prepared.integrals(batch[4], batch[5]), repeat))
+
+
+def two_process_rate(repeat):
+    """Contact evaluations/s of two single-threaded processes at once (the default threading:
+    parallelism by processes or Dask workers of one thread each), summed."""
+    ctx = mp.get_context("spawn")
+    pipes = [ctx.Pipe() for _ in range(2)]
+    procs = [ctx.Process(target=_serial_rate, args=(child, repeat)) for _, child in pipes]
+    for p in procs:
+        p.start()
+    for parent, _ in pipes:
+        parent.recv()
+    for parent, _ in pipes:
+        parent.send("go")
+    rates = [parent.recv() for parent, _ in pipes]
+    for p in procs:
+        p.join()
+    return rates
+
+
 def kernel_section(args):
     q = disc_quadrature(*DEFAULT_DISC_ORDER)
     n = 10_000
@@ -173,6 +201,9 @@ def kernel_section(args):
           f"compiled/previous default 48 x 32 {base / rates['previous default 48 x 32 centred (compiled, serial)']:.2f}x; "
           f"compiled/48 x 48 pole split {base / rates['48 x 48 split at the pole (compiled, serial)']:.1f}x; "
           f"compiled/dblquad {base / rate_dbl:,.0f}x; threads/serial {rates['compiled, numba threads (opt-in)'] / base:.2f}x")
+    pair = two_process_rate(args.repeat)
+    print(f"two serial processes at once (one thread each, the default): {pair[0] / 1e6:.3f} + {pair[1] / 1e6:.3f} = "
+          f"{sum(pair) / 1e6:.3f} M contacts/s on 2 cores ({sum(pair) / base:.2f}x one process)")
     print(f"prepare_ellipse per geometry: {t_prep / n * 1e6:.1f} us (previous default {t_prep_prev / n * 1e6:.1f} us)")
     best = max(base, rates["compiled, numba threads (opt-in)"])
     print(f"target >= 1 M contact evaluations/s on 2 cores: serial {base / 1e6:.2f} M/s, best {best / 1e6:.2f} M/s -> "

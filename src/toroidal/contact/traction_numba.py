@@ -305,23 +305,25 @@ def _rays_sum(sq, wq, ai, bi, pole, sgn, rc, rsn, rw, ti, wi, split, fit_centre,
     kmid = math.exp(lnk_mid[0, i])
     mid = lnk_mid[0, i]
     lnk_scale = lnk_mid[1, i]
-    n_squarings = int(lnk_mid[2, i])
+    n_nodes = nr * nt
+    for node in range(n_nodes):  # the fields at the nodes (rows 3, 4: exp of the reduced ln k, tau_L)
+        xi = scratch[0, node]
+        eta = scratch[1, node]
+        v = (math.sqrt(max(1.0 - xi * xi - eta * eta, 0.0)) - fit_centre) / fit_half
+        scratch[3, node] = _exp_bounded((_poly10(lnk_c, i, v) - mid) * lnk_scale)
+        scratch[4, node] = _poly10(tl_c, i, v)
+    for _ in range(int(lnk_mid[2, i])):  # exp(y) = exp(y / 2^m)^(2^m), only where ln k spans > +-10
+        for node in range(n_nodes):
+            scratch[3, node] *= scratch[3, node]
     fx = 0.0
     mn = 0.0
     diss = 0.0
-    for node in range(nr * nt):
-        xi = scratch[0, node]
-        eta = scratch[1, node]
+    for node in range(n_nodes):
         wgt = scratch[2, node]
-        u = math.sqrt(max(1.0 - xi * xi - eta * eta, 0.0))
-        v = (u - fit_centre) / fit_half
-        kk = _exp_bounded((_poly10(lnk_c, i, v) - mid) * lnk_scale)
-        for _ in range(n_squarings):  # exp(y) = exp(y / 2^m)^(2^m): |y / 2^m| stays where _exp_bounded is exact
-            kk *= kk
-        kk *= kmid
-        tli = _poly10(tl_c, i, v)
-        x = ai * xi
-        y = bi * eta
+        kk = scratch[3, node] * kmid
+        tli = scratch[4, node]
+        x = ai * scratch[0, node]
+        y = bi * scratch[1, node]
         vx = sq - wq * y
         vy = wq * x
         sp = math.sqrt(vx * vx + vy * vy)
@@ -372,7 +374,7 @@ def _adapted_serial(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sphi
                     wi, split, blend_lo, blend_hi, blend_half, fit_centre, fit_half, lnk_c, lnk_mid, tl_c, grho, gw, ec,
                     es, ew, fc, fs, fw, first, weights, h, out):  # pragma: no cover - compiled
     table_tl, table_ln_eta, tlg, kg, ready = grid_fields
-    scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
+    scratch = np.empty((5, rc.shape[0] * ti.shape[0]))
     esin = np.empty(es.shape[0])
     for q in range(rows.shape[0]):
         i = rows[q]
@@ -420,7 +422,7 @@ def _adapted_parallel(rows, a, b, tl, k, grid_fields, s0, w, rho, wrad, cphi, sp
     # two threads may fill the same (geometry, split) at once: they write the same values
     table_tl, table_ln_eta, tlg, kg, ready = grid_fields
     for q in prange(rows.shape[0]):
-        scratch = np.empty((3, rc.shape[0] * ti.shape[0]))
+        scratch = np.empty((5, rc.shape[0] * ti.shape[0]))
         esin = np.empty(es.shape[0])
         i = rows[q]
         sq = s0[q]
