@@ -205,8 +205,9 @@ def kernel_section(args):
     print(f"two serial processes at once (one thread each, the default): {pair[0] / 1e6:.3f} + {pair[1] / 1e6:.3f} = "
           f"{sum(pair) / 1e6:.3f} M contacts/s on 2 cores ({sum(pair) / base:.2f}x one process)")
     print(f"prepare_ellipse per geometry: {t_prep / n * 1e6:.1f} us (previous default {t_prep_prev / n * 1e6:.1f} us)")
-    best = max(base, rates["compiled, numba threads (opt-in)"])
-    print(f"target >= 1 M contact evaluations/s on 2 cores: serial {base / 1e6:.2f} M/s, best {best / 1e6:.2f} M/s -> "
+    best = max(sum(pair), rates["compiled, numba threads (opt-in)"])
+    print(f"target >= 1 M contact evaluations/s on 2 cores: one core {base / 1e6:.2f} M/s, 2 cores {best / 1e6:.2f} M/s "
+          f"(two processes {sum(pair) / 1e6:.2f}, threads {rates['compiled, numba threads (opt-in)'] / 1e6:.2f}) -> "
           f"{'met' if best >= 1e6 else 'NOT met'}")
 
 
