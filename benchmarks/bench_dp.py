@@ -18,9 +18,10 @@
 
 from __future__ import annotations
 
-import statistics
 import sys
 import time
+
+from benchtools import median_run
 
 from toroidal.cycles import get_cycle
 from toroidal.driveline import CITY_CAR, KersUnit, variator_efficiency
@@ -30,15 +31,6 @@ from toroidal.kers.chain import variator_model
 from toroidal.kers.dp import CONTROL_NODES, solve_dp
 from toroidal.kers.final_multiplier import optimise_final_multiplier
 from toroidal.variator.clamping import ProportionalClamping
-
-
-def _median_time(function, repeat: int) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = function()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
 
 
 def main(quick: bool = False) -> None:
@@ -53,8 +45,8 @@ def main(quick: bool = False) -> None:
     solve_dp(problem, tfm, state_nodes=20, control_nodes=3, initial_speed=w0)
     print(f"warm-up (load or compile the DP kernels):      {time.perf_counter() - t0:8.2f} s")
 
-    t_greedy, _ = _median_time(lambda: problem.run(tfm), 5)
-    t_dp, dp = _median_time(lambda: solve_dp(problem, tfm, state_nodes=200, initial_speed=w0), 3)
+    t_greedy, _ = median_run(lambda: problem.run(tfm), 5)
+    t_dp, dp = median_run(lambda: solve_dp(problem, tfm, state_nodes=200, initial_speed=w0), 3)
     print(f"greedy periodic simulation (baseline):          {1e3 * t_greedy:8.2f} ms")
     print(f"DP, 200 state x {CONTROL_NODES} control nodes (median of 3): {t_dp:8.2f} s "
           f"({t_dp / t_greedy:.0f} x greedy); target < 2 s")
@@ -78,8 +70,8 @@ def main(quick: bool = False) -> None:
     on_map = KersProblem(setup.vehicle, setup.kers_unit(emap), cycle)
     greedy = on_map.run(tfm)
     solve_dp(on_map, tfm, state_nodes=20, control_nodes=3)  # warm-up (the same kernels, new types)
-    t_curve, _ = _median_time(lambda: solve_dp(problem, tfm, state_nodes=n, control_nodes=m, initial_speed=w0), 1)
-    t_map, r = _median_time(lambda: solve_dp(on_map, tfm, state_nodes=n, control_nodes=m), 1)
+    t_curve, _ = median_run(lambda: solve_dp(problem, tfm, state_nodes=n, control_nodes=m, initial_speed=w0), 1)
+    t_map, r = median_run(lambda: solve_dp(on_map, tfm, state_nodes=n, control_nodes=m), 1)
     print()
     print(f"on the efficiency map ({'x'.join(map(str, emap.shape))}, proportional law, drag on), "
           f"{n} x {m} nodes, tau_FM = {tfm:.3f}:")

@@ -14,10 +14,11 @@
 from __future__ import annotations
 
 import os
-import statistics
 import subprocess
 import sys
 import time
+
+from benchtools import median_time
 
 from toroidal.cycles import get_cycle
 from toroidal.driveline.cvt import variator_efficiency
@@ -30,15 +31,6 @@ from toroidal.fuel import (
     simulate_fuel,
 )
 from toroidal.kers.simulate import KersProblem
-
-
-def _median_time(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def _wall(args) -> float:
@@ -57,9 +49,9 @@ def main() -> None:
     kers = problem.run(21.0)  # compiles / loads the KERS kernel
     compare_variants(setup, cycle, curve)  # warm
 
-    a = _median_time(lambda: compare_variants(setup, cycle, kers_result=kers), 50)
-    b = _median_time(lambda: compare_variants(setup, cycle, curve, final_multiplier_ratio=21.0), 50)
-    c = _median_time(lambda: compare_variants(setup, cycle, curve), 20)
+    a = median_time(lambda: compare_variants(setup, cycle, kers_result=kers), 50)
+    b = median_time(lambda: compare_variants(setup, cycle, curve, final_multiplier_ratio=21.0), 50)
+    c = median_time(lambda: compare_variants(setup, cycle, curve), 20)
     print(f"4 variants on FTP-75, fuel model only (KERS run given):     {1e3 * a:8.2f} ms   (target < 20 ms)")
     print(f"4 variants on FTP-75 + one KERS run (tau_FM = 21):          {1e3 * b:8.2f} ms")
     print(f"4 variants on FTP-75 + tau_FM optimisation (the CLI's way): {1e3 * c:8.2f} ms")
@@ -70,7 +62,7 @@ def main() -> None:
         ("BSFC map, 5-speed, schedule", setup.engine, StepGearbox(strategy="schedule")),
         ("power fraction, direct drive", PowerFractionEngine("pf", 55e3, idle_fuel_power=3.6e3), DirectDrive()),
     ):
-        t = _median_time(lambda e=engine, x=tx: simulate_fuel(rl, e, x, cycle), 50)
+        t = median_time(lambda e=engine, x=tx: simulate_fuel(rl, e, x, cycle), 50)
         print(f"one simulate_fuel on FTP-75, {label:32s} {1e3 * t:8.2f} ms")
 
     env = dict(os.environ)

@@ -10,23 +10,15 @@
 
 from __future__ import annotations
 
-import statistics
 import time
+
+from benchtools import median_time
 
 from toroidal.cycles import get_cycle
 from toroidal.driveline import CITY_CAR, KersUnit, variator_efficiency
 from toroidal.kers import KersProblem
 from toroidal.kers.final_multiplier import optimise_final_multiplier
 from toroidal.kers.stepper import numba_available
-
-
-def _median_time(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -52,12 +44,12 @@ def main() -> None:
         cold[backend] = time.perf_counter() - t0
         result = problem.run(21.0)
         repeat = 20 if backend == "python" else 500
-        run = _median_time(lambda p=problem: p.run(21.0), repeat)
-        boost_only = _median_time(lambda p=problem: p.kers_boost(21.0), repeat)
-        one_period = _median_time(
+        run = median_time(lambda p=problem: p.run(21.0), repeat)
+        boost_only = median_time(lambda p=problem: p.kers_boost(21.0), repeat)
+        one_period = median_time(
             lambda p=problem: p._period(kers.flywheel.min_energy, 21.0, p._outputs()), repeat
         )
-        setup = _median_time(
+        setup = median_time(
             lambda b=backend: KersProblem(CITY_CAR, kers, ftp75, backend=b), repeat
         )
         print(
@@ -89,7 +81,7 @@ def main() -> None:
     t0 = time.perf_counter()
     optima = optimise_all()
     first = time.perf_counter() - t0
-    warm = _median_time(optimise_all, 5)
+    warm = median_time(optimise_all, 5)
     n_eval = sum(o.n_evaluations for o in optima.values())
     print(
         f"final-multiplier optimisation, 3 variators x 2 cycles ({n_eval} periodic simulations): "

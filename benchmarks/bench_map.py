@@ -20,20 +20,12 @@ from __future__ import annotations
 
 import math
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
 import time
 
-
-def _median(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+from benchtools import median_time
 
 
 def _wall(argv, env, repeat=3) -> float:
@@ -93,9 +85,9 @@ def main() -> None:
     for label, model in (("article single curve", variator_efficiency("dftv")), ("map (proportional law)", emap)):
         problem = KersProblem(CITY_CAR, KersUnit(model), ftp75)
         problem.kers_boost(12.0)  # compile / load the kernel
-        t = _median(lambda p=problem: p.kers_boost(12.0), 30)
+        t = median_time(lambda p=problem: p.kers_boost(12.0), 30)
         start = problem.kers.flywheel.min_energy
-        period = _median(lambda p=problem, e=start: p._period(e, 12.0, p._outputs()), 200)
+        period = median_time(lambda p=problem, e=start: p._period(e, 12.0, p._outputs()), 200)
         print(f"one FTP-75 simulation, {label:24s} {1e3 * t:8.3f} ms (periodic steady state); "
               f"one period of {len(problem.road_load.time_step)} steps {1e6 * period:7.1f} us")
 

@@ -31,6 +31,7 @@ import time
 import warnings
 
 import numpy as np
+from benchtools import median_time
 from numba import njit
 
 from toroidal.contact import traction
@@ -68,15 +69,6 @@ def _bare_loop(a, b, s0, w, rho, cphi, sphi, wr):  # pragma: no cover - compiled
                 acc += (vx + vy) / max(sp, 1e-300) * wr[j]
         total += acc
     return total
-
-
-def median_time(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return float(np.median(times))
 
 
 def _spin(stop):  # the competing CPU-bound process
