@@ -132,6 +132,29 @@ def _idle(energy, loss, limited):
     return Step(0.0, math.nan, IDLE, energy - loss, 0.0, 0.0, 0.0, 0.0, 0.0, loss, limited, math.nan)
 
 
+def _recovery(tm, s, energy, loss, limited, nu, w2, wa, eta_fm, dt):
+    """The :data:`Step` of a recovery of torque ``tm`` [N m] at the propshaft: its energies, from
+    the propshaft (w2) through the clutch (slip to w_A = wa), the variator (nu) and the final
+    multiplier (eta_fm) into the flywheel."""
+    e_prop = tm * w2 * dt
+    e_a = tm * wa * dt
+    e_b = e_a * nu
+    e_f = e_b * eta_fm
+    return Step(-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f, e_prop - e_a, loss,
+                limited, nu)
+
+
+def _boost(tm, s, energy, loss, limited, nu, w2, wa, eta_fm, dt):
+    """The :data:`Step` of a boost of torque ``tm`` [N m] at the propshaft: the same chain run
+    backwards, from the flywheel to the propshaft."""
+    e_prop = tm * w2 * dt
+    e_a = tm * wa * dt
+    e_b = e_a / nu
+    e_f = e_b / eta_fm
+    return Step(tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b, e_a - e_prop, loss,
+                limited, nu)
+
+
 def _step_curve(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_max, loss_c, tfm, eta_fm,
                 s_min, s_max, capacity, nodes, inv_step, fwd, rev):
     """The exchange on a map of one torque and one speed node (the article's curve): the fast path.
@@ -159,12 +182,7 @@ def _step_curve(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min
             if tm * per_torque > head:
                 tm = min(head / per_torque, capacity)
             limited = (asked - tm) * w2 * dt if tm >= capacity else 0.0
-            e_prop = tm * w2 * dt
-            e_a = tm * wa * dt
-            e_b = e_a * nu
-            e_f = e_b * eta_fm
-            return Step(-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f,
-                        e_prop - e_a, loss, limited, nu)
+            return _recovery(tm, s, energy, loss, limited, nu, w2, wa, eta_fm, dt)
         if tm < asked and head > ENERGY_RTOL * e_max:
             return _idle(energy, loss, (asked - tm) * w2 * dt)
     elif torque_req > 0.0 and demand > 0.0 and wa >= w2:
@@ -178,12 +196,7 @@ def _step_curve(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min
             if tm * per_torque > avail:
                 tm = min(avail / per_torque, capacity)
             limited = (asked - tm) * w2 * dt if tm >= capacity else 0.0
-            e_prop = tm * w2 * dt
-            e_a = tm * wa * dt
-            e_b = e_a / nu
-            e_f = e_b / eta_fm
-            return Step(tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b,
-                        e_a - e_prop, loss, limited, nu)
+            return _boost(tm, s, energy, loss, limited, nu, w2, wa, eta_fm, dt)
         if tm < asked and avail > ENERGY_RTOL * e_max:
             return _idle(energy, loss, (asked - tm) * w2 * dt)
     return _idle(energy, loss, 0.0)
@@ -226,12 +239,7 @@ def _step(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_ma
             limited = (asked - tm) * w2 * dt if tm >= allowed else 0.0
             if tm < low:  # below the trusted range of the map: refused
                 return _idle(energy, loss, limited + tm * w2 * dt)
-            e_prop = tm * w2 * dt
-            e_a = tm * wa * dt
-            e_b = e_a * nu
-            e_f = e_b * eta_fm
-            return Step(-tm, s, RECOVER, energy + e_f - loss, e_prop, 0.0, e_a - e_b, e_b - e_f,
-                        e_prop - e_a, loss, limited, nu)
+            return _recovery(tm, s, energy, loss, limited, nu, w2, wa, eta_fm, dt)
         if tm < asked and head > ENERGY_RTOL * e_max:
             return _idle(energy, loss, (asked - tm) * w2 * dt)
     elif torque_req > 0.0 and demand > 0.0 and wa >= w2:
@@ -259,12 +267,7 @@ def _step(torque_req, ratio_req, demand, w2, dt, energy, two_over_j, e_min, e_ma
             limited = (asked - tm) * w2 * dt if tm >= allowed else 0.0
             if tm * wa / (wb * nu) < low_b:  # below the trusted range of the map: refused
                 return _idle(energy, loss, limited + tm * w2 * dt)
-            e_prop = tm * w2 * dt
-            e_a = tm * wa * dt
-            e_b = e_a / nu
-            e_f = e_b / eta_fm
-            return Step(tm, s, BOOST, energy - e_f - loss, 0.0, e_prop, e_b - e_a, e_f - e_b,
-                        e_a - e_prop, loss, limited, nu)
+            return _boost(tm, s, energy, loss, limited, nu, w2, wa, eta_fm, dt)
         if tm < asked and avail > ENERGY_RTOL * e_max:
             return _idle(energy, loss, (asked - tm) * w2 * dt)
     return _idle(energy, loss, 0.0)
@@ -364,7 +367,7 @@ def _period(
 
 
 #: The step kernels, in dependency order (each calls only those before it).
-_KERNELS = ("_flywheel_loss", "_speed_cell", "_idle", "_step_curve", "_step", "_exchange", "_greedy_command", "_strategy_command")
+_KERNELS = ("_flywheel_loss", "_speed_cell", "_idle", "_recovery", "_boost", "_step_curve", "_step", "_exchange", "_greedy_command", "_strategy_command")
 
 
 def _rebuild(f, namespace, jit):
