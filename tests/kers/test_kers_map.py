@@ -10,6 +10,7 @@ from toroidal.cycles import get_cycle
 from toroidal.driveline import CITY_CAR, Clutch, Flywheel, KersUnit, variator_efficiency
 from toroidal.driveline.flywheel_loss import FlywheelLoss
 from toroidal.driveline.vehicle_file import DrivelineSetup
+from toroidal.errors import InputError
 from toroidal.kers import stepper
 from toroidal.kers.chain import kers_chain, run_kers, variator_model
 from toroidal.kers.final_multiplier import optimise_final_multiplier
@@ -195,3 +196,16 @@ def test_setup_with_law_switches_the_flywheel_drag():
     assert base.with_law(None).flywheel.loss is None
     off = dataclasses.replace(base, flywheel_loss_model="none")
     assert off.with_law(ProportionalClamping()).flywheel.loss is None
+
+
+def test_a_law_may_be_named_where_the_variator_may():
+    # kers_chain resolves a variator name; a law name resolves the same way (make_law defaults)
+    from toroidal.variator.clamping import make_law
+
+    axes = {"ratios": [0.6, 1.0, 1.6], "torques": [5.0, 50.0], "speeds": [150.0, 400.0]}
+    named = variator_model("dftv", "cam", **axes)
+    given = variator_model("dftv", make_law("cam"), **axes)
+    assert isinstance(named, EfficiencyMap)
+    np.testing.assert_array_equal(named.efficiency_forward, given.efficiency_forward)
+    with pytest.raises(InputError, match="law"):
+        variator_model("dftv", "clamp", **axes)

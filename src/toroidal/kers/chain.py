@@ -66,9 +66,10 @@ def variator_model(
     ----------
     variator : Variator or str
         A physics-core variator, a preset name or a variator TOML file.
-    law : ClampingLaw, optional
+    law : ClampingLaw or str, optional
         None: the article's optimal-efficiency curve at 20 kN / 2000 rpm
-        (:class:`~toroidal.driveline.cvt.VariatorEfficiency`). Otherwise the map under this law.
+        (:class:`~toroidal.driveline.cvt.VariatorEfficiency`). Otherwise the map under this law
+        (a name: :func:`~toroidal.variator.clamping.make_law` with its default parameters).
     ratio_nodes : int, optional
         Ratio nodes of the article's curve. [-]
     options : ModelOptions, optional
@@ -93,6 +94,10 @@ def variator_model(
         return _cached_from_variator(v, int(ratio_nodes), options)
     from toroidal.variator import efficiency_map as em
 
+    if isinstance(law, str):
+        from toroidal.variator.clamping import make_law
+
+        law = make_law(law)
     axes = {"ratios": ratios, "torques": torques, "speeds": speeds, "options": options}
     if map_path is not None:
         return em.load_or_compute_map(map_path, v, law, **axes)
@@ -204,8 +209,8 @@ def kers_chain(
     ----------
     variator : Variator or str
     cycle : DriveCycle
-    law : ClampingLaw, optional
-        None: the article's model (single curve at 20 kN / 2000 rpm).
+    law : ClampingLaw or str, optional
+        None: the article's model (single curve at 20 kN / 2000 rpm); as :func:`variator_model`.
     setup, strategy, final_multiplier_ratio
         As :func:`run_kers`.
     options, map_path, ratio_nodes

@@ -785,7 +785,7 @@ def compute_efficiency_map(
         raise InputError("ratios", ratios.tolist(), "at least two ratio nodes")
     variator.tilt_angle(ratios)  # validates the ratio range before any work
     if not callable(getattr(law, "normal_load", None)):
-        raise InputError("law", law, "a clamping law (optimal, proportional or cam)")
+        raise InputError("law", law, "a ClampingLaw (toroidal.variator.clamping.make_law('optimal'|'proportional'|'cam'))")
     inputs = _inputs(variator, law, ratios, torques, speeds, options, cell_tolerance, refine)
 
     def compute():
